@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.22)
+project(apprentice VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the learners and the actors are only meaningful when optimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+# Binaries must run on every x86-64 host of a cluster: no -march=native unless asked for.
+option(APPRENTICE_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+option(APPRENTICE_BUILD_TESTS "Build the tests" ON)
+option(APPRENTICE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(cmake/Dependencies.cmake)
+include(cmake/ApprenticeHelpers.cmake)
+
+add_subdirectory(proto)
+add_subdirectory(core)
+foreach(component actor replay_server discriminator_server learner)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
+
+if(APPRENTICE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,6 @@
+# core/: the shared library of every process, one sub-library per concept.
+foreach(part common dds envs nets demos shaping)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
