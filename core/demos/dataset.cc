@@ -1,0 +1,101 @@
+#include "core/demos/dataset.h"
+
+#include <cmath>
+
+#include "core/common/error.h"
+
+namespace apprentice::demos {
+namespace {
+
+[[noreturn]] void Fail(std::string_view source, std::string_view field, const std::string& what) {
+  throw Error(ErrorCode::kDataFile,
+              std::string(source) + ": field '" + std::string(field) + "': " + what);
+}
+
+void CheckLength(std::string_view source, std::string_view field, size_t got, size_t want,
+                 std::string_view shape) {
+  if (got != want) {
+    Fail(source, field, "has " + std::to_string(got) + " values, expected " +
+                            std::to_string(want) + " (" + std::string(shape) + ")");
+  }
+}
+
+void CheckFinite(std::string_view source, std::string_view field, const std::vector<float>& v,
+                 size_t row_width) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      Fail(source, field, "non-finite value " + std::to_string(v[i]) + " at row " +
+                              std::to_string(i / row_width) + ", column " +
+                              std::to_string(i % row_width));
+    }
+  }
+}
+
+void CheckFlags(std::string_view source, std::string_view field, const std::vector<uint8_t>& v) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (v[i] > 1) {
+      Fail(source, field, "value " + std::to_string(v[i]) + " at row " + std::to_string(i) +
+                              " is not a flag (0 or 1)");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Episode> DemoDataset::Episodes() const {
+  std::vector<Episode> episodes;
+  size_t begin = 0;
+  const size_t n = size();
+  for (size_t row = 0; row < n; ++row) {
+    const bool term = terminals[row] != 0;
+    const bool trunc = timeouts[row] != 0;
+    if (term || trunc || row + 1 == n) {
+      Episode e;
+      e.begin = begin;
+      e.end = row + 1;
+      e.terminated = term;
+      e.truncated = !term;  // a timeout, or the data ends mid-episode: both bootstrap
+      episodes.push_back(e);
+      begin = row + 1;
+    }
+  }
+  return episodes;
+}
+
+std::vector<double> DemoDataset::ComputeEpisodeReturns() const {
+  const std::vector<float>& r = dense_rewards.empty() ? rewards : dense_rewards;
+  std::vector<double> returns;
+  for (const Episode& e : Episodes()) {
+    double sum = 0.0;
+    for (size_t row = e.begin; row < e.end; ++row) sum += r[row];
+    returns.push_back(sum);
+  }
+  return returns;
+}
+
+void Validate(const DemoDataset& d, std::string_view source) {
+  if (d.obs_dim <= 0) Fail(source, "observations", "obs_dim must be positive");
+  if (d.act_dim <= 0) Fail(source, "actions", "act_dim must be positive");
+  const size_t n = d.size();
+  if (n == 0) Fail(source, "rewards", "the dataset has no rows");
+  const size_t od = static_cast<size_t>(d.obs_dim);
+  const size_t ad = static_cast<size_t>(d.act_dim);
+  CheckLength(source, "observations", d.observations.size(), n * od, "N x obs_dim");
+  CheckLength(source, "actions", d.actions.size(), n * ad, "N x act_dim");
+  CheckLength(source, "terminals", d.terminals.size(), n, "N");
+  CheckLength(source, "timeouts", d.timeouts.size(), n, "N");
+  CheckLength(source, "next_observations", d.next_observations.size(), n * od, "N x obs_dim");
+  if (!d.dense_rewards.empty()) CheckLength(source, "dense_rewards", d.dense_rewards.size(), n, "N");
+  CheckFinite(source, "observations", d.observations, od);
+  CheckFinite(source, "actions", d.actions, ad);
+  CheckFinite(source, "rewards", d.rewards, 1);
+  CheckFinite(source, "dense_rewards", d.dense_rewards, 1);
+  CheckFinite(source, "next_observations", d.next_observations, od);
+  CheckFlags(source, "terminals", d.terminals);
+  CheckFlags(source, "timeouts", d.timeouts);
+  for (double r : d.episode_returns) {
+    if (!std::isfinite(r)) Fail(source, "episode_returns", "non-finite return");
+  }
+}
+
+}  // namespace apprentice::demos
