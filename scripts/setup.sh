@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 packages=(
   cmake g++ make pkg-config git
   libeigen3-dev libopenblas-dev
-  libmujoco-dev
+  libmujoco-dev libqhull-dev  # mujoco's CMake target names qhull's include dir
   cyclonedds-dev cyclonedds-tools
   libceres-dev
   libopencv-dev libosmesa6-dev

@@ -1,0 +1,12 @@
+# The loopback profile is compiled in as the fallback when CYCLONEDDS_URI is unset.
+set(loopback_xml_file ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${loopback_xml_file})
+file(READ ${loopback_xml_file} APPRENTICE_LOOPBACK_XML)
+string(REGEX REPLACE "<\\?xml[^>]*\\?>" "" APPRENTICE_LOOPBACK_XML "${APPRENTICE_LOOPBACK_XML}")
+string(REGEX REPLACE "<!--.*-->" "" APPRENTICE_LOOPBACK_XML "${APPRENTICE_LOOPBACK_XML}")
+configure_file(loopback_profile.h.in ${PROJECT_BINARY_DIR}/generated/core/dds/loopback_profile.h @ONLY)
+
+apprentice_library(apprentice_dds
+  SOURCES participant.cc qos.cc node.cc validation.cc
+  DEPS apprentice_proto apprentice_common)
+target_include_directories(apprentice_dds PRIVATE ${PROJECT_BINARY_DIR}/generated)

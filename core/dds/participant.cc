@@ -1,0 +1,46 @@
+#include "core/dds/participant.h"
+
+#include <cstdlib>
+#include <utility>
+
+#include "core/dds/dds_error.h"
+#include "core/dds/loopback_profile.h"
+
+namespace apprentice::dds {
+
+const std::string& LoopbackProfileXml() {
+  static const std::string xml(kLoopbackProfileXml);
+  return xml;
+}
+
+bool EnsureDdsProfile() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri != nullptr && uri[0] != '\0') return false;
+  // Cyclone accepts inline XML in CYCLONEDDS_URI. Exported so child processes inherit it.
+  setenv("CYCLONEDDS_URI", LoopbackProfileXml().c_str(), 1);
+  return true;
+}
+
+Participant::Participant(uint32_t domain_id) : domain_id_(domain_id) {
+  EnsureDdsProfile();
+  handle_ = CheckDds(dds_create_participant(domain_id, nullptr, nullptr),
+                     "creating DDS participant on domain " + std::to_string(domain_id));
+}
+
+Participant::~Participant() {
+  if (handle_ > 0) dds_delete(handle_);
+}
+
+Participant::Participant(Participant&& other) noexcept
+    : handle_(std::exchange(other.handle_, 0)), domain_id_(other.domain_id_) {}
+
+Participant& Participant::operator=(Participant&& other) noexcept {
+  if (this != &other) {
+    if (handle_ > 0) dds_delete(handle_);
+    handle_ = std::exchange(other.handle_, 0);
+    domain_id_ = other.domain_id_;
+  }
+  return *this;
+}
+
+}  // namespace apprentice::dds

@@ -1,0 +1,45 @@
+// QoS profiles, one per kind of topic, so every process agrees on them.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include <dds/dds.h>
+
+namespace apprentice::dds {
+
+enum class TopicKind {
+  // Trajectory chunks, sample requests/replies, priority updates: reliable, keep-all, bounded
+  // resource limits. A writer whose readers are full blocks (up to max_blocking) instead of
+  // dropping: that is the flow control.
+  kStream,
+  // Policy/discriminator weights and the run config: reliable, KEEP_LAST 1, TRANSIENT_LOCAL,
+  // so a late joiner gets the newest sample at once.
+  kLatest,
+  // Stats: best effort, KEEP_LAST 16; losing one is harmless.
+  kStats,
+  // Control commands: reliable, KEEP_LAST 32, volatile.
+  kControl,
+};
+
+struct QosOptions {
+  // kStream: samples a reader may hold before the writer blocks.
+  int stream_max_samples = 512;
+  // kStream/kControl: how long a write may block on flow control before it reports a timeout.
+  std::chrono::milliseconds max_blocking{1000};
+};
+
+struct QosDeleter {
+  void operator()(dds_qos_t* qos) const { dds_delete_qos(qos); }
+};
+using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
+
+// QoS for readers and writers of a topic kind.
+QosPtr MakeEndpointQos(TopicKind kind, const QosOptions& options = {});
+// Publisher/subscriber QoS confining them to one partition (one per run).
+QosPtr MakePartitionQos(const std::string& partition);
+
+const char* TopicKindName(TopicKind kind);
+
+}  // namespace apprentice::dds
