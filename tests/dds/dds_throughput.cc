@@ -31,11 +31,11 @@ size_t ChunkBytes(const TrajectoryChunk& c) {
               c.boundary_steps._length) + c.step_flags._length + 200;
 }
 
-int Publish(Node& node, const std::string& kind, double seconds) {
+int Publish(Node& node, const std::string& kind, double seconds, const QosOptions& qos) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
   uint64_t sent = 0;
   if (kind == "chunk") {
-    Writer<TrajectoryChunk> w(node, kChunkTopic, TopicKind::kStream);
+    Writer<TrajectoryChunk> w(node, kChunkTopic, TopicKind::kStream, qos);
     if (!w.WaitForReaders(1, std::chrono::seconds(10))) return 1;
     testing::ChunkBuilder b;
     b.steps = 64;
@@ -44,7 +44,7 @@ int Publish(Node& node, const std::string& kind, double seconds) {
     while (Clock::now() < deadline)
       if (w.Write(chunk) == WriteResult::kOk) ++sent;
   } else {
-    Writer<PolicyWeights> w(node, kWeightsTopic, TopicKind::kStream);
+    Writer<PolicyWeights> w(node, kWeightsTopic, TopicKind::kStream, qos);
     if (!w.WaitForReaders(1, std::chrono::seconds(10))) return 1;
     testing::WeightsBuilder b;
     auto& weights = b.Build(1, 76800);  // 300 KiB of parameters
@@ -58,8 +58,9 @@ int Publish(Node& node, const std::string& kind, double seconds) {
 }
 
 template <typename T>
-int Subscribe(Node& node, const char* topic, double seconds, size_t (*bytes)(const T&)) {
-  Reader<T> r(node, topic, TopicKind::kStream, {}, 256);
+int Subscribe(Node& node, const char* topic, double seconds, size_t (*bytes)(const T&),
+              const QosOptions& qos) {
+  Reader<T> r(node, topic, TopicKind::kStream, qos, 256);
   const auto stop = Clock::now() + std::chrono::duration<double>(seconds + 10);
   uint64_t count = 0, total_bytes = 0;
   Clock::time_point first{}, last{};
@@ -99,12 +100,14 @@ int main(int argc, char** argv) {
   app.add_option("--kind", kind, "chunk (~4 KiB) or weights (~300 KiB)")
       ->check(CLI::IsMember({"chunk", "weights"}));
   app.add_option("--seconds", seconds, "how long the publisher sends");
+  QosOptions qos;
+  app.add_option("--max-samples", qos.stream_max_samples, "reader resource limit");
   CLI11_PARSE(app, argc, argv);
   try {
     Node node({0, run, role});
-    if (role == "pub") return Publish(node, kind, seconds);
-    if (kind == "chunk") return Subscribe<TrajectoryChunk>(node, kChunkTopic, seconds, ChunkBytes);
-    return Subscribe<PolicyWeights>(node, kWeightsTopic, seconds, WeightsBytes);
+    if (role == "pub") return Publish(node, kind, seconds, qos);
+    if (kind == "chunk") return Subscribe<TrajectoryChunk>(node, kChunkTopic, seconds, ChunkBytes, qos);
+    return Subscribe<PolicyWeights>(node, kWeightsTopic, seconds, WeightsBytes, qos);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_throughput: %s\n", e.what());
     return 1;
