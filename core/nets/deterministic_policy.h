@@ -1,5 +1,6 @@
 // Deterministic policy for DDPG/TD3/DDPGfD: a = mid + half * tanh(mlp(s)), mid = (high + low)/2,
-// half = (high - low)/2 per action dimension, so every action lies strictly inside [low, high].
+// half = (high - low)/2 per action dimension, so every action lies in [low, high]
+// (tanh saturates to exactly +-1 in float32 for large inputs, so the bounds themselves occur).
 //
 // Layout: "pi.l<i>.w", "pi.l<i>.b". Batches are columns: obs is obs_dim x B, actions act_dim x B.
 // A target network is a copy (DeterministicPolicy target = policy;) kept close with PolyakUpdate.

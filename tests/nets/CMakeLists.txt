@@ -1,0 +1,4 @@
+apprentice_test(nets_test
+  SOURCES gradient_check.cc mlp_test.cc heads_test.cc losses_test.cc optimiser_test.cc
+          serialisation_test.cc normaliser_test.cc
+  DEPS apprentice_nets LABELS unit TIMEOUT 120)
