@@ -3,11 +3,15 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
+#include <string_view>
 #include <string>
 #include <vector>
 
 #include "core/common/config.h"
 #include "core/envs/env.h"
+#include "core/envs/embedded_models.h"
+#include "core/envs/mujoco_env.h"
 #include "core/envs/random.h"
 
 namespace apprentice::envs::testing {
@@ -45,6 +49,32 @@ inline std::vector<Transition> Rollout(Env& env, uint64_t seed, int steps,
     if (tr.result.terminated || tr.result.truncated) break;
   }
   return out;
+}
+
+// The embedded MJCF text of models/<name>.xml.
+inline std::string EmbeddedXml(std::string_view name) {
+  for (const EmbeddedModel& m : EmbeddedModels()) {
+    if (m.name == name) return std::string(m.xml);
+  }
+  return {};
+}
+
+// Replaces the first occurrence of from (which must exist) by to.
+inline std::string Replace(std::string text, std::string_view from, std::string_view to) {
+  const size_t at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("Replace: missing " + std::string(from));
+  return text.replace(at, from.size(), to);
+}
+
+// The embedded model with gravity switched off and every contact disabled, so a state set by a
+// test stays where it is and thresholds can be probed exactly.
+inline LoadedModel FrozenModel(std::string_view name) {
+  const LoadedModel loaded = LoadTaskModel(name, Config());
+  mjModel* copy = mj_copyModel(nullptr, loaded.model.get());
+  copy->opt.gravity[0] = copy->opt.gravity[1] = copy->opt.gravity[2] = 0.0;
+  copy->opt.disableflags |= mjDSBL_CONTACT;
+  return {SharedMjModel(copy, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); }),
+          "frozen:" + std::string(name)};
 }
 
 inline Config YamlConfig(const std::string& yaml) { return Config::FromString(yaml, "test"); }
