@@ -21,7 +21,7 @@ include(cmake/ApprenticeHelpers.cmake)
 
 add_subdirectory(proto)
 add_subdirectory(core)
-foreach(component actor replay_server discriminator_server learner)
+foreach(component actor replay_server discriminator_server learner tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

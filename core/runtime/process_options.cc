@@ -1,0 +1,49 @@
+#include "core/runtime/process_options.h"
+
+#include <unistd.h>
+
+#include "core/common/error.h"
+
+namespace apprentice::runtime {
+
+void AddCommonOptions(CLI::App& app, CommonOptions& options) {
+  app.add_option("-c,--config", options.config_path, "experiment config (YAML)");
+  app.add_option("-s,--set", options.overrides, "override a config field: key=value (repeatable)");
+  app.add_option("--run", options.run_name, "run name (DDS partition); overrides run.name");
+  app.add_option("--domain", options.domain, "DDS domain id; overrides dds.domain");
+  app.add_option("--id", options.id, "this process's id within the run (default: role-pid)");
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn or error");
+}
+
+void ApplyCommandLine(const CommonOptions& options, Config& config) {
+  for (const auto& o : options.overrides) config.ApplyOverride(o);
+  if (!options.run_name.empty()) config.ApplyOverride("run.name=" + options.run_name);
+  if (options.domain) config.ApplyOverride("dds.domain=" + std::to_string(*options.domain));
+}
+
+Config LoadConfig(const CommonOptions& options) {
+  Config config = options.config_path.empty() ? Config::FromString("", "<command line>")
+                                              : Config::LoadFile(options.config_path);
+  ApplyCommandLine(options, config);
+  return config;
+}
+
+std::string RunName(const Config& config) {
+  const auto name = config.Get<std::string>("run.name");
+  if (name.empty() || name.size() > 63)
+    throw Error(ErrorCode::kConfig, config.source() + ": field 'run.name': must have 1 to 63 characters");
+  return name;
+}
+
+uint32_t DomainId(const Config& config) {
+  const int domain = config.Get<int>("dds.domain", 0);
+  if (domain < 0 || domain > 232)
+    throw Error(ErrorCode::kConfig, config.source() + ": field 'dds.domain': must be in [0, 232]");
+  return static_cast<uint32_t>(domain);
+}
+
+std::string SenderId(const CommonOptions& options, const std::string& role) {
+  return options.id.empty() ? role + "-" + std::to_string(getpid()) : options.id;
+}
+
+}  // namespace apprentice::runtime

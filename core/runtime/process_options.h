@@ -1,0 +1,40 @@
+// Command-line options every apprentice process shares, and how they become a Config.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/common/config.h"
+
+namespace apprentice::runtime {
+
+struct CommonOptions {
+  std::string config_path;             // empty: take the config from the run config topic
+  std::vector<std::string> overrides;  // "key=value", applied after the file
+  std::string run_name;                // overrides run.name
+  std::optional<uint32_t> domain;      // overrides dds.domain
+  std::string id;                      // this process's sender id; default "<role>-<pid>"
+  std::string log_level = "info";
+};
+
+// Adds --config, --set, --run, --domain, --id and --log-level to app.
+void AddCommonOptions(CLI::App& app, CommonOptions& options);
+
+// The config file with overrides and --run/--domain applied. Throws Error(kConfig).
+Config LoadConfig(const CommonOptions& options);
+
+// Applies --set, --run and --domain to a config obtained elsewhere (e.g. the run config topic).
+void ApplyCommandLine(const CommonOptions& options, Config& config);
+
+// run.name (required, 1..63 characters) and dds.domain (default 0) of a config.
+std::string RunName(const Config& config);
+uint32_t DomainId(const Config& config);
+
+// options.id, or "<role>-<pid>" when empty.
+std::string SenderId(const CommonOptions& options, const std::string& role);
+
+}  // namespace apprentice::runtime

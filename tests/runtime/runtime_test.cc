@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "core/common/error.h"
+#include "core/dds/sequence.h"
+#include "core/dds/writer.h"
+#include "core/runtime/control_listener.h"
+#include "core/runtime/process_options.h"
+#include "core/runtime/run_config_channel.h"
+#include "tests/common/subprocess.h"
+
+namespace apprentice::runtime {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(ProcessOptionsTest, CommandLineOverridesTheFile) {
+  CommonOptions o;
+  o.overrides = {"learner.batch=64"};
+  o.run_name = "my-run";
+  o.domain = 7;
+  Config c = Config::FromString("run: {name: file-run}\nlearner: {batch: 256}\n", "x.yaml");
+  ApplyCommandLine(o, c);
+  EXPECT_EQ(RunName(c), "my-run");
+  EXPECT_EQ(DomainId(c), 7u);
+  EXPECT_EQ(c.Get<int>("learner.batch"), 64);
+  EXPECT_EQ(SenderId(o, "actor").rfind("actor-", 0), 0u);
+  o.id = "actor-3";
+  EXPECT_EQ(SenderId(o, "actor"), "actor-3");
+  Config bad = Config::FromString("run: {name: ''}\ndds: {domain: 999}\n", "bad.yaml");
+  EXPECT_THROW(RunName(bad), Error);
+  EXPECT_THROW(DomainId(bad), Error);
+}
+
+TEST(ControlListenerTest, DeliversOnlyCommandsForThisProcess) {
+  const std::string run = apprentice::testing::UniqueRunId("control");
+  dds::Node node({0, run, "actor-1"});
+  ControlListener listener(node, "actor");
+  dds::Writer<dds::Control> writer(node);
+  ASSERT_TRUE(writer.WaitForReaders(1, 5s));
+  auto send = [&](apprentice_msg_ControlCommand cmd, const char* target) {
+    dds::Control c{};
+    c.command = cmd;
+    dds::SetString(c.target, target);
+    writer.Write(c);
+  };
+  send(apprentice_msg_CONTROL_PAUSE, "");
+  send(apprentice_msg_CONTROL_CHECKPOINT, "learner");  // not for an actor
+  send(apprentice_msg_CONTROL_RESUME, "actor");
+  send(apprentice_msg_CONTROL_STOP, "actor-1");
+  std::vector<Command> got;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (got.size() < 3 && std::chrono::steady_clock::now() < deadline) {
+    for (auto c : listener.Poll()) got.push_back(c);
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(got, (std::vector<Command>{Command::kPause, Command::kResume, Command::kStop}));
+}
+
+TEST(RunConfigChannelTest, LateJoinerReadsTheConfig) {
+  const std::string run = apprentice::testing::UniqueRunId("runcfg");
+  dds::Node node({0, run, "learner"});
+  RunConfigPublisher publisher(node);
+  publisher.Publish(Config::FromString("task: hopper-sparse3\nlearner: {lr: 0.001}\n", "exp.yaml"));
+  dds::Node remote({0, run, "actor-9"});
+  auto config = WaitForRunConfig(remote, 5s);
+  ASSERT_TRUE(config);
+  EXPECT_EQ(config->Get<std::string>("task"), "hopper-sparse3");
+  EXPECT_DOUBLE_EQ(config->Get<double>("learner.lr"), 0.001);
+  dds::Node elsewhere({0, run + "-other", "actor"});
+  EXPECT_FALSE(WaitForRunConfig(elsewhere, 300ms));
+}
+
+}  // namespace
+}  // namespace apprentice::runtime

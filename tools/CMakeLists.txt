@@ -1,0 +1,5 @@
+# Operator tools: the monitor (live view, logs, plots) and the control command sender.
+apprentice_library(apprentice_monitor SOURCES stats_collector.cc curve_files.cc
+  DEPS apprentice_dds apprentice_plot)
+apprentice_executable(apprentice-monitor SOURCES monitor_main.cc DEPS apprentice_monitor CLI11::CLI11)
+apprentice_executable(apprentice-ctl SOURCES ctl_main.cc DEPS apprentice_dds CLI11::CLI11)

@@ -1,0 +1,57 @@
+// apprentice-ctl: send a control command to the processes of a run.
+//   apprentice-ctl --run NAME stop|pause|resume|checkpoint [--target ROLE_OR_ID]
+// Exit codes: 0 delivered to at least one process, 1 no process of the run answered in time,
+// 2 usage.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "core/common/error.h"
+#include "core/dds/node.h"
+#include "core/dds/sequence.h"
+#include "core/dds/writer.h"
+
+using namespace apprentice;
+
+int main(int argc, char** argv) {
+  CLI::App app{"apprentice-ctl: pause, resume, checkpoint or stop the processes of a run"};
+  std::string run = "apprentice", command, target;
+  uint32_t domain = 0;
+  double timeout_s = 5;
+  app.add_option("command", command, "stop, pause, resume or checkpoint")
+      ->required()
+      ->check(CLI::IsMember({"stop", "pause", "resume", "checkpoint"}));
+  app.add_option("--run", run, "run name (DDS partition)");
+  app.add_option("--domain", domain, "DDS domain id");
+  app.add_option("--target", target, "a role (actor, learner, replay, discriminator) or a process id; default all");
+  app.add_option("--timeout", timeout_s, "seconds to wait for the run's processes");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    dds::Node node({domain, run, "ctl-" + std::to_string(getpid())});
+    dds::Writer<dds::Control> writer(node);
+    const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
+    if (!writer.WaitForReaders(1, timeout)) {
+      std::fprintf(stderr, "apprentice-ctl: no process of run '%s' is listening\n", run.c_str());
+      return 1;
+    }
+    // Give the other readers of the run a moment to match too.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    dds::Control c{};
+    c.command = command == "stop"    ? apprentice_msg_CONTROL_STOP
+                : command == "pause" ? apprentice_msg_CONTROL_PAUSE
+                : command == "resume" ? apprentice_msg_CONTROL_RESUME
+                                      : apprentice_msg_CONTROL_CHECKPOINT;
+    dds::SetString(c.target, target);
+    writer.Write(c);
+    writer.WaitForAcks(timeout);
+    std::printf("sent %s to %d process(es) of run '%s'\n", command.c_str(), writer.MatchedReaders(), run.c_str());
+    return 0;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "apprentice-ctl: %s\n", e.what());
+    return ExitCodeFor(e.code());
+  }
+}

@@ -1,0 +1,146 @@
+// apprentice-monitor: watch a run's stats topics live, log them as CSV/JSONL, plot curves.
+//   apprentice-monitor --run NAME [--csv F] [--jsonl F] [--duration S] [--rows N] [--plain]
+//   apprentice-monitor plot --csv F [--csv G ...] [--label A ...] --out curves.png
+// Exit codes: 0 ok, 1 runtime failure, 2 usage or bad input file.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "core/common/error.h"
+#include "core/common/signals.h"
+#include "core/dds/node.h"
+#include "core/plot/line_plot.h"
+#include "tools/curve_files.h"
+#include "tools/stats_collector.h"
+
+using namespace apprentice;
+
+namespace {
+
+void PrintLive(const tools::MonitorRow& r, const std::string& run, bool refresh) {
+  if (refresh) std::printf("\033[H\033[2J");
+  std::printf("apprentice run '%s'   %.0f s\n", run.c_str(), r.wall_s);
+  std::printf("  actors %-3d env steps %-10llu %9.0f steps/s\n", r.actors,
+              static_cast<unsigned long long>(r.env_steps), r.env_steps_per_s);
+  std::printf("  learner updates %-10llu %9.1f updates/s   policy v%llu\n",
+              static_cast<unsigned long long>(r.learner_updates), r.updates_per_s,
+              static_cast<unsigned long long>(r.policy_version));
+  std::printf("  losses critic %.4g actor %.4g   mean Q %.4g\n", r.critic_loss, r.actor_loss, r.mean_q);
+  std::printf("  replay size %llu (demos %llu)   %.0f samples/s\n",
+              static_cast<unsigned long long>(r.replay_size), static_cast<unsigned long long>(r.demo_count),
+              r.replay_samples_per_s);
+  std::printf("  return train %.2f (sparse %.2f)   eval %.2f over %llu episodes (success %.0f%%)\n",
+              r.train_return, r.train_sparse_return, r.eval_return,
+              static_cast<unsigned long long>(r.eval_episodes), 100 * r.eval_success);
+  std::printf("  discriminator v%llu accuracy expert %.2f policy %.2f\n",
+              static_cast<unsigned long long>(r.discriminator_version), r.disc_expert_accuracy,
+              r.disc_policy_accuracy);
+  std::fflush(stdout);
+}
+
+void PrintPlainHeader() {
+  std::printf("%8s %10s %9s %10s %9s %9s %10s %10s %10s %8s\n", "wall_s", "env_steps", "steps/s",
+              "updates", "upd/s", "replay", "critic", "train_ret", "eval_ret", "d_acc");
+}
+
+void PrintPlain(const tools::MonitorRow& r) {
+  std::printf("%8.1f %10llu %9.0f %10llu %9.1f %9llu %10.4g %10.2f %10.2f %8.2f\n", r.wall_s,
+              static_cast<unsigned long long>(r.env_steps), r.env_steps_per_s,
+              static_cast<unsigned long long>(r.learner_updates), r.updates_per_s,
+              static_cast<unsigned long long>(r.replay_size), r.critic_loss, r.train_return,
+              r.eval_return, 0.5 * (r.disc_expert_accuracy + r.disc_policy_accuracy));
+  std::fflush(stdout);
+}
+
+int Plot(const std::vector<std::string>& csvs, std::vector<std::string> labels,
+         const std::vector<std::string>& ys, const std::string& out, const std::string& title) {
+  plot::Panel by_steps{title + " vs env steps", "env steps", "return", {}};
+  plot::Panel by_time{title + " vs wall clock", "wall time (s)", "return", {}};
+  for (size_t i = 0; i < csvs.size(); ++i) {
+    const auto cols = tools::ReadCsvColumns(csvs[i]);
+    const std::string label = i < labels.size() ? labels[i] : std::filesystem::path(csvs[i]).stem().string();
+    for (const auto& y : ys) {
+      auto it = cols.find(y);
+      if (it == cols.end()) throw Error(ErrorCode::kDataFile, csvs[i] + ": no column '" + y + "'");
+      for (const char* x : {"env_steps", "wall_s"})
+        if (!cols.count(x)) throw Error(ErrorCode::kDataFile, csvs[i] + ": no column '" + std::string(x) + "'");
+      const std::string name = ys.size() > 1 ? label + " " + y : label;
+      by_steps.series.push_back({name, cols.at("env_steps"), it->second});
+      by_time.series.push_back({name, cols.at("wall_s"), it->second});
+    }
+  }
+  plot::WritePng(out, {by_steps, by_time});
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"apprentice-monitor: live view of a run's stats topics, CSV/JSONL logs, PNG plots"};
+  std::string run = "apprentice", csv, jsonl;
+  uint32_t domain = 0;
+  double duration = 0, period_s = 1.0;
+  int rows = 0;
+  bool plain = false;
+  app.add_option("--run", run, "run name (DDS partition)");
+  app.add_option("--domain", domain, "DDS domain id");
+  app.add_option("--csv", csv, "append one CSV row per reading to this file");
+  app.add_option("--jsonl", jsonl, "append one JSON object per reading to this file");
+  app.add_option("--duration", duration, "stop after this many seconds (0: until Ctrl-C)");
+  app.add_option("--rows", rows, "stop after this many readings (0: no limit)");
+  app.add_option("--period", period_s, "seconds between readings")->check(CLI::PositiveNumber);
+  app.add_flag("--plain", plain, "one line per reading instead of a screen refreshed in place");
+
+  auto* plot_cmd = app.add_subcommand("plot", "learning curves from monitor CSV files as a PNG");
+  std::vector<std::string> plot_csvs, plot_labels, plot_ys{"eval_return"};
+  std::string plot_out = "curves.png", plot_title = "return";
+  plot_cmd->add_option("--csv", plot_csvs, "monitor CSV file (repeat to compare runs)")->required();
+  plot_cmd->add_option("--label", plot_labels, "legend label per CSV (default: file name)");
+  plot_cmd->add_option("--y", plot_ys, "columns to plot (default eval_return)");
+  plot_cmd->add_option("--out", plot_out, "PNG file to write");
+  plot_cmd->add_option("--title", plot_title, "panel title");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*plot_cmd) return Plot(plot_csvs, plot_labels, plot_ys, plot_out, plot_title);
+
+    InstallTerminationHandlers();
+    dds::Node node({domain, run, "monitor-" + std::to_string(getpid())});
+    tools::StatsCollector collector(node);
+    tools::RowLog log(csv, jsonl);
+    const bool refresh = !plain && isatty(STDOUT_FILENO);
+    if (!refresh) PrintPlainHeader();
+    const auto start = std::chrono::steady_clock::now();
+    auto next = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(period_s));
+    int printed = 0;
+    while (!TerminationRequested()) {
+      collector.Poll();
+      const auto now = std::chrono::steady_clock::now();
+      const double wall = std::chrono::duration<double>(now - start).count();
+      if (now >= next) {
+        next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(period_s));
+        const auto row = collector.Row(wall);
+        log.Append(row);
+        refresh ? PrintLive(row, run, true) : PrintPlain(row);
+        if (rows > 0 && ++printed >= rows) break;
+      }
+      if (duration > 0 && wall >= duration) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return 0;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "apprentice-monitor: %s\n", e.what());
+    return ExitCodeFor(e.code());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "apprentice-monitor: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,108 @@
+#include "tools/stats_collector.h"
+
+#include <numeric>
+
+#include "core/dds/sequence.h"
+
+namespace apprentice::tools {
+namespace {
+
+double Mean(const std::deque<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+void PushBounded(std::deque<double>& v, double x, size_t n) {
+  v.push_back(x);
+  while (v.size() > n) v.pop_front();
+}
+
+}  // namespace
+
+std::vector<std::string> RowColumns() {
+  return {"wall_s", "env_steps", "env_steps_per_s", "actors", "learner_updates", "updates_per_s",
+          "policy_version", "critic_loss", "actor_loss", "mean_q", "replay_size", "demo_count",
+          "replay_samples_per_s", "train_return", "train_sparse_return", "eval_return",
+          "eval_success", "eval_episodes", "discriminator_version", "disc_expert_accuracy",
+          "disc_policy_accuracy", "rejected"};
+}
+
+std::vector<double> RowValues(const MonitorRow& r) {
+  return {r.wall_s, static_cast<double>(r.env_steps), r.env_steps_per_s, static_cast<double>(r.actors),
+          static_cast<double>(r.learner_updates), r.updates_per_s, static_cast<double>(r.policy_version),
+          r.critic_loss, r.actor_loss, r.mean_q, static_cast<double>(r.replay_size),
+          static_cast<double>(r.demo_count), r.replay_samples_per_s, r.train_return,
+          r.train_sparse_return, r.eval_return, r.eval_success, static_cast<double>(r.eval_episodes),
+          static_cast<double>(r.discriminator_version), r.disc_expert_accuracy,
+          r.disc_policy_accuracy, static_cast<double>(r.rejected)};
+}
+
+StatsCollector::StatsCollector(dds::Node& node, size_t window)
+    : learner_(node),
+      actors_(node),
+      replay_(node),
+      discriminator_(node),
+      episodes_(node),
+      v_learner_(node.run_id(), {}, &rejects_),
+      v_actors_(node.run_id(), {}, &rejects_),
+      v_replay_(node.run_id(), {}, &rejects_),
+      v_disc_(node.run_id(), {}, &rejects_),
+      v_episodes_(node.run_id(), {}, &rejects_),
+      window_(window) {}
+
+void StatsCollector::Poll() {
+  learner_.TakeValid(v_learner_, [&](const dds::LearnerStats& s) {
+    seen_learner_ = true;
+    latest_.learner_updates = s.updates;
+    latest_.updates_per_s = s.updates_per_s;
+    latest_.policy_version = s.policy_version;
+    latest_.critic_loss = s.critic_loss;
+    latest_.actor_loss = s.actor_loss;
+    latest_.mean_q = s.mean_q;
+  });
+  actors_.TakeValid(v_actors_, [&](const dds::ActorStats& s) {
+    actor_state_[std::string(dds::GetString(s.header.sender_id))] = {s.env_steps, s.env_steps_per_s,
+                                                                     s.evaluation};
+  });
+  replay_.TakeValid(v_replay_, [&](const dds::ReplayStats& s) {
+    latest_.replay_size = s.size;
+    latest_.demo_count = s.demo_count;
+    latest_.replay_samples_per_s = s.samples_per_s;
+  });
+  discriminator_.TakeValid(v_disc_, [&](const dds::DiscriminatorStats& s) {
+    latest_.discriminator_version = s.version;
+    latest_.disc_expert_accuracy = s.expert_accuracy;
+    latest_.disc_policy_accuracy = s.policy_accuracy;
+  });
+  episodes_.TakeValid(v_episodes_, [&](const dds::EpisodeResult& e) {
+    if (e.evaluation) {
+      PushBounded(eval_returns_, e.dense_return, window_);
+      PushBounded(eval_success_, e.success ? 1.0 : 0.0, window_);
+      ++latest_.eval_episodes;
+    } else {
+      PushBounded(train_returns_, e.dense_return, window_);
+      PushBounded(train_sparse_, e.sparse_return, window_);
+    }
+  });
+}
+
+MonitorRow StatsCollector::Row(double wall_s) const {
+  MonitorRow row = latest_;
+  row.wall_s = wall_s;
+  row.env_steps = 0;
+  row.env_steps_per_s = 0;
+  row.actors = 0;
+  for (const auto& [id, a] : actor_state_) {
+    if (a.evaluation) continue;
+    row.env_steps += a.env_steps;
+    row.env_steps_per_s += a.rate;
+    ++row.actors;
+  }
+  row.train_return = Mean(train_returns_);
+  row.train_sparse_return = Mean(train_sparse_);
+  row.eval_return = Mean(eval_returns_);
+  row.eval_success = Mean(eval_success_);
+  row.rejected = rejects_.Total();
+  return row;
+}
+
+}  // namespace apprentice::tools

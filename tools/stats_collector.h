@@ -1,0 +1,77 @@
+// Gathers the stats topics of one run (learner, actors, replay server, discriminator, episode
+// results) into one row per reading, for the monitor's live view, CSV/JSONL logs and the
+// launcher's progress line.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/dds/node.h"
+#include "core/dds/reader.h"
+#include "core/dds/validation.h"
+
+namespace apprentice::tools {
+
+struct MonitorRow {
+  double wall_s = 0;
+  uint64_t env_steps = 0;          // sum over training actors
+  double env_steps_per_s = 0;
+  int actors = 0;
+  uint64_t learner_updates = 0;
+  double updates_per_s = 0;
+  uint64_t policy_version = 0;
+  double critic_loss = 0, actor_loss = 0, mean_q = 0;
+  uint64_t replay_size = 0, demo_count = 0;
+  double replay_samples_per_s = 0;
+  double train_return = 0;         // mean dense return of the last training episodes
+  double train_sparse_return = 0;
+  double eval_return = 0;          // mean dense return of the last evaluation episodes
+  double eval_success = 0;
+  uint64_t eval_episodes = 0;
+  uint64_t discriminator_version = 0;
+  double disc_expert_accuracy = 0, disc_policy_accuracy = 0;
+  uint64_t rejected = 0;           // stats samples this monitor rejected
+};
+
+// Column names and values, in the same order; the CSV header and the JSONL keys.
+std::vector<std::string> RowColumns();
+std::vector<double> RowValues(const MonitorRow& row);
+
+// Not thread-safe: one thread calls Poll() and Row().
+class StatsCollector {
+ public:
+  // window: how many recent episodes the train/eval returns average over.
+  explicit StatsCollector(dds::Node& node, size_t window = 10);
+  // Takes whatever arrived; never blocks.
+  void Poll();
+  MonitorRow Row(double wall_s) const;
+  bool seen_learner() const { return seen_learner_; }
+
+ private:
+  dds::RejectCounters rejects_;
+  dds::Reader<dds::LearnerStats> learner_;
+  dds::Reader<dds::ActorStats> actors_;
+  dds::Reader<dds::ReplayStats> replay_;
+  dds::Reader<dds::DiscriminatorStats> discriminator_;
+  dds::Reader<dds::EpisodeResult> episodes_;
+  dds::Validator<dds::LearnerStats> v_learner_;
+  dds::Validator<dds::ActorStats> v_actors_;
+  dds::Validator<dds::ReplayStats> v_replay_;
+  dds::Validator<dds::DiscriminatorStats> v_disc_;
+  dds::Validator<dds::EpisodeResult> v_episodes_;
+  size_t window_;
+  MonitorRow latest_;
+  bool seen_learner_ = false;
+  struct ActorState {
+    uint64_t env_steps;
+    double rate;
+    bool evaluation;
+  };
+  std::map<std::string, ActorState> actor_state_;
+  std::deque<double> train_returns_, train_sparse_, eval_returns_, eval_success_;
+};
+
+}  // namespace apprentice::tools
