@@ -1,0 +1,13 @@
+# Replay server: the table library (no DDS) and, when core/dds is there, the service and process.
+apprentice_library(apprentice_replay
+  SOURCES
+    sum_tree.cc
+    min_tree.cc
+    prioritized_selector.cc
+    uniform_selector.cc
+    beta_schedule.cc
+    chunk_validation.cc
+    step_storage.cc
+    rate_limiter.cc
+    table.cc
+  DEPS apprentice_common apprentice_demos Threads::Threads)

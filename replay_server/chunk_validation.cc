@@ -1,0 +1,122 @@
+#include "replay_server/chunk_validation.h"
+
+#include <cmath>
+#include <span>
+
+namespace apprentice::replay {
+namespace {
+
+std::optional<ChunkRejection> Reject(RejectReason reason, std::string message) {
+  return ChunkRejection{reason, std::move(message)};
+}
+
+bool AllFinite(std::span<const float> v, size_t* where) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      *where = i;
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* RejectReasonName(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::kEmpty: return "empty";
+    case RejectReason::kTooLong: return "too_long";
+    case RejectReason::kDims: return "dims";
+    case RejectReason::kSizes: return "sizes";
+    case RejectReason::kNonFinite: return "non_finite";
+    case RejectReason::kFlags: return "flags";
+    case RejectReason::kBoundaries: return "boundaries";
+    case RejectReason::kEvaluation: return "evaluation";
+    case RejectReason::kRateLimited: return "rate_limited";
+    case RejectReason::kClosed: return "closed";
+    case RejectReason::kCount: break;
+  }
+  return "unknown";
+}
+
+std::optional<ChunkRejection> ValidateChunk(const ChunkView& c, uint32_t obs_dim, uint32_t act_dim,
+                                            uint32_t max_steps) {
+  using std::to_string;
+  const size_t t = c.num_steps;
+  if (t == 0) return Reject(RejectReason::kEmpty, "chunk has no steps");
+  if (t > max_steps) {
+    return Reject(RejectReason::kTooLong,
+                  "chunk has " + to_string(t) + " steps, limit " + to_string(max_steps));
+  }
+  if (c.obs_dim != obs_dim || c.act_dim != act_dim) {
+    return Reject(RejectReason::kDims, "chunk dims obs " + to_string(c.obs_dim) + " act " +
+                                           to_string(c.act_dim) + ", table expects obs " +
+                                           to_string(obs_dim) + " act " + to_string(act_dim));
+  }
+  auto size_error = [&](const char* field, size_t got, size_t want) {
+    return Reject(RejectReason::kSizes, std::string(field) + " has " + to_string(got) +
+                                            " values, expected " + to_string(want));
+  };
+  if (c.observations.size() != t * obs_dim) return size_error("observations", c.observations.size(), t * obs_dim);
+  if (c.actions.size() != t * act_dim) return size_error("actions", c.actions.size(), t * act_dim);
+  if (c.rewards.size() != t) return size_error("rewards", c.rewards.size(), t);
+  if (c.dense_rewards.size() != t) return size_error("dense_rewards", c.dense_rewards.size(), t);
+  if (!c.behaviour_log_probs.empty() && c.behaviour_log_probs.size() != t) {
+    return size_error("behaviour_log_probs", c.behaviour_log_probs.size(), t);
+  }
+  if (c.step_flags.size() != t) return size_error("step_flags", c.step_flags.size(), t);
+  const size_t nb = c.boundary_steps.size();
+  if (c.boundary_next_observations.size() != nb * obs_dim) {
+    return size_error("boundary_next_observations", c.boundary_next_observations.size(), nb * obs_dim);
+  }
+  size_t where = 0;
+  const std::pair<const char*, std::span<const float>> floats[] = {
+      {"observations", c.observations},
+      {"actions", c.actions},
+      {"rewards", c.rewards},
+      {"dense_rewards", c.dense_rewards},
+      {"behaviour_log_probs", c.behaviour_log_probs},
+      {"boundary_next_observations", c.boundary_next_observations}};
+  for (const auto& [name, values] : floats) {
+    if (!AllFinite(values, &where)) {
+      return Reject(RejectReason::kNonFinite,
+                    std::string(name) + " has a non-finite value at index " + to_string(where));
+    }
+  }
+  for (size_t i = 0; i < t; ++i) {
+    const uint8_t f = c.step_flags[i];
+    if (f & ~step_flags::kWireMask) {
+      return Reject(RejectReason::kFlags, "step " + to_string(i) + " has unknown flag bits " + to_string(f));
+    }
+    if (i > 0 && (f & step_flags::kFirst) && !(c.step_flags[i - 1] & step_flags::kEnd)) {
+      return Reject(RejectReason::kFlags,
+                    "step " + to_string(i) + " starts an episode but step " + to_string(i - 1) +
+                        " did not end one");
+    }
+    if (i > 0 && !(f & step_flags::kFirst) && (c.step_flags[i - 1] & step_flags::kEnd)) {
+      return Reject(RejectReason::kFlags, "step " + to_string(i) + " follows an episode end but is "
+                                                                   "not marked first");
+    }
+  }
+  // boundary_steps: strictly increasing, < t, containing every end step and the last step.
+  size_t b = 0;
+  for (size_t i = 0; i < t; ++i) {
+    const bool listed = b < nb && c.boundary_steps[b] == i;
+    if (b < nb && c.boundary_steps[b] < i) {
+      return Reject(RejectReason::kBoundaries, "boundary_steps is not strictly increasing");
+    }
+    const bool required = (c.step_flags[i] & step_flags::kEnd) || i + 1 == t;
+    if (required && !listed) {
+      return Reject(RejectReason::kBoundaries,
+                    "step " + to_string(i) + " ends an episode or the chunk but is not in boundary_steps");
+    }
+    if (listed) ++b;
+  }
+  if (b != nb) {
+    return Reject(RejectReason::kBoundaries, "boundary_steps lists a step outside the chunk "
+                                             "or out of order");
+  }
+  return std::nullopt;
+}
+
+}  // namespace apprentice::replay

@@ -1,0 +1,75 @@
+// Samples-per-insert rate limiter with Reverb's SampleToInsertRatio semantics, as a state object
+// the table consults under its own mutex (the table does the waiting, with timeouts).
+//
+//   diff = inserts · samples_per_insert − samples         (inserts: agent steps, not demos)
+//   an insert of k steps is admitted when size + k ≤ min_size_to_sample (stage 1: fill up),
+//     or when diff + k · spi ≤ max_diff;
+//   a sample of b sequences is admitted when size ≥ min_size_to_sample and diff − b ≥ min_diff.
+//   With one error_buffer e: min_diff = spi · min_size − e, max_diff = spi · min_size + e.
+//
+// Deadlock freedom, checked at construction (Error(kInvalidArgument) otherwise): the server
+// samples whole batches and inserts whole chunks, so a blocked insert (diff > max_diff − k·spi)
+// and a blocked sample (diff < min_diff + b) must not both be possible for the largest chunk K
+// and batch B the table admits: max_diff − min_diff ≥ K·spi + B, i.e. e ≥ (K·spi + B) / 2
+// (Reverb's "≥ 2·max(1, spi)" is the K = B = 1 case); the chunk that completes stage 1 must be
+// admitted before any sample is possible: e ≥ (K − 1)·spi; and min_size ≤ capacity (else the
+// table never gets there).
+// Samples that touch only demonstrations (min_demo_fraction 1) are not rate limited: they
+// consume no collected data.
+//
+// Thread-safety: none; the table calls it under its mutex. Cost O(1).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+namespace apprentice::replay {
+
+struct RateLimiterOptions {
+  double samples_per_insert = 0.0;  // ≤ 0: no ratio, only the minimum size (Reverb's MinSize)
+  uint64_t min_size_to_sample = 1;
+  double error_buffer = 0.0;        // used when samples_per_insert > 0
+  // Largest insert (steps) and sample (sequences) the table will ask about.
+  uint64_t max_insert_steps = 1;
+  uint64_t max_sample_batch = 1;
+  uint64_t capacity = std::numeric_limits<uint64_t>::max();  // agent capacity of the table
+};
+
+class RateLimiter {
+ public:
+  explicit RateLimiter(const RateLimiterOptions& options);
+
+  // size: the table's agent size (demos excluded).
+  bool CanInsert(uint64_t size, uint64_t steps) const;
+  bool CanSample(uint64_t size, uint64_t sequences) const;
+  void Inserted(uint64_t steps) { inserts_ += steps; }
+  void Sampled(uint64_t sequences) { samples_ += sequences; }
+  void Deleted(uint64_t steps) { deletes_ += steps; }
+
+  double diff() const { return static_cast<double>(inserts_) * spi_ - static_cast<double>(samples_); }
+  double min_diff() const { return min_diff_; }
+  double max_diff() const { return max_diff_; }
+  uint64_t inserts() const { return inserts_; }
+  uint64_t samples() const { return samples_; }
+  uint64_t deletes() const { return deletes_; }
+  const RateLimiterOptions& options() const { return options_; }
+  // For checkpoint restore.
+  void SetCounts(uint64_t inserts, uint64_t samples, uint64_t deletes) {
+    inserts_ = inserts;
+    samples_ = samples;
+    deletes_ = deletes;
+  }
+  std::string Describe() const;
+
+ private:
+  RateLimiterOptions options_;
+  double spi_;
+  double min_diff_;
+  double max_diff_;
+  uint64_t inserts_ = 0;
+  uint64_t samples_ = 0;
+  uint64_t deletes_ = 0;
+};
+
+}  // namespace apprentice::replay

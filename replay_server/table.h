@@ -1,0 +1,139 @@
+// A replay table: step storage (demos + FIFO ring of agent steps), a selector (prioritized or
+// uniform), a rate limiter and the β schedule, behind one mutex.
+//
+// Priorities: the learner sends p = δ² + λ3|∇aQ|² + ε per sampled key; the table adds ε_D
+// (demo_bonus) for demonstration keys and the selector applies ^α. New agent steps get the
+// largest raw priority seen so far (initially initial_priority), demos that plus ε_D.
+// Importance weights: w_i = (N·P(i))^−β / max_j (N·P(j))^−β = (P(i) / P_min)^−β, with P_min from
+// the min-tree; with a minimum demo fraction f the batch is a mixture (⌈f·B⌉ draws from the
+// demos, the rest from the whole table) and P is the mixture's per-draw probability.
+//
+// Thread-safety: every public method is thread-safe (the table owns a mutex; storage, selector
+// and rate limiter are only touched under it). Insert and Sample may wait, always with a
+// timeout; Close() wakes every waiter with kClosed. Checkpoint() holds the lock only for a
+// copy of the live contents (memcpy speed, ~10 ms per 10^6 Hopper steps).
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <span>
+#include <string>
+
+#include "core/demos/dataset.h"
+#include "replay_server/beta_schedule.h"
+#include "replay_server/chunk_validation.h"
+#include "replay_server/rate_limiter.h"
+#include "replay_server/sample_batch.h"
+#include "replay_server/selector.h"
+#include "replay_server/step_storage.h"
+#include "replay_server/table_stats.h"
+
+namespace apprentice::replay {
+
+struct TableOptions {
+  std::string name = "prioritized";
+  std::string selector = "prioritized";  // "prioritized" or "uniform"
+  uint32_t obs_dim = 0;
+  uint32_t act_dim = 0;
+  size_t capacity = 1'000'000;     // agent steps
+  double alpha = 0.6;
+  double beta0 = 0.4;
+  uint64_t beta_anneal_batches = 100'000;
+  double initial_priority = 1.0;
+  double demo_bonus = 1.0;         // ε_D
+  uint32_t max_chunk_steps = 1000;
+  uint32_t max_batch_size = 1024;
+  uint32_t max_sequence_length = 64;  // n + 1 rows
+  bool accept_evaluation_chunks = false;
+  bool store_log_probs = false;
+  RateLimiterOptions rate_limiter;  // max_insert_steps/max_sample_batch/capacity are filled in
+  uint64_t seed = 1;
+};
+
+enum class Status { kOk, kNotReady, kBadRequest, kClosed, kRejected };
+const char* StatusName(Status status);
+
+struct InsertResult {
+  Status status = Status::kOk;
+  RejectReason reason = RejectReason::kCount;  // when kRejected
+  std::string message;
+  uint64_t first_key = kNoKey;
+  size_t count = 0;
+};
+
+struct SampleSpec {
+  uint32_t batch_size = 256;
+  uint32_t sequence_length = 2;    // n + 1
+  float min_demo_fraction = 0.0f;
+  std::chrono::milliseconds timeout{1000};
+};
+
+struct UpdateResult {
+  size_t applied = 0;
+  size_t evicted = 0;  // keys no longer held: ignored
+  size_t invalid = 0;  // never-issued keys, non-finite or negative priorities
+};
+
+// Everything a checkpoint holds of one table (copied under the lock, written outside it).
+struct TableState {
+  TableOptions options;
+  StorageSnapshot storage;
+  std::vector<float> weights;  // selection weight per live step, in storage snapshot order
+  double max_priority = 1.0;
+  uint64_t limiter_inserts = 0, limiter_samples = 0, limiter_deletes = 0;
+  TableStats stats;
+};
+
+class Table {
+ public:
+  // demos: loaded into the never-evicted demo region (may be null). Error(kInvalidArgument) for
+  // impossible options (including rate-limiter bounds that could deadlock).
+  explicit Table(TableOptions options, const demos::DemoDataset* demos = nullptr);
+  ~Table();
+  Table(const Table&) = delete;
+  Table& operator=(const Table&) = delete;
+
+  // Validates, waits up to `timeout` for the rate limiter, stores. A malformed chunk is rejected
+  // and counted under its reason; a timeout is a kRejected/kRateLimited result.
+  InsertResult Insert(const ChunkView& chunk, std::chrono::milliseconds timeout);
+
+  // Fills *out with spec.batch_size sequences. kNotReady when the rate limiter (or an empty
+  // table) does not admit the batch within spec.timeout; kBadRequest for impossible specs.
+  Status Sample(const SampleSpec& spec, SampleBatch* out, std::string* message = nullptr);
+
+  // Bulk update by key (learner priorities without ε_D). O(k log n).
+  UpdateResult UpdatePriorities(std::span<const uint64_t> keys, std::span<const float> priorities);
+
+  // Wakes and fails every waiter; later calls return kClosed. Idempotent.
+  void Close();
+
+  TableStats Stats() const;
+  const TableOptions& options() const { return options_; }
+  TableState Checkpoint() const;
+  // Replaces the contents with a checkpoint's. The checkpoint's dims must match; its capacity
+  // may be smaller or equal. Error(kLayoutMismatch/kInvalidArgument/kCorrupt) otherwise.
+  void Restore(const TableState& state);
+
+ private:
+  std::unique_ptr<Selector> MakeSelector(size_t slots) const;
+  double PriorityFor(uint64_t key, double raw) const;
+  TableStats StatsLocked() const;
+
+  TableOptions options_;
+  BetaSchedule beta_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  bool closed_ = false;
+  std::unique_ptr<StepStorage> storage_;
+  std::unique_ptr<Selector> selector_;
+  RateLimiter limiter_;
+  std::mt19937_64 rng_;
+  double max_priority_;
+  TableStats stats_;
+};
+
+}  // namespace apprentice::replay
