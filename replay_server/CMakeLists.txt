@@ -10,4 +10,5 @@ apprentice_library(apprentice_replay
     step_storage.cc
     rate_limiter.cc
     table.cc
+    checkpoint.cc
   DEPS apprentice_common apprentice_demos Threads::Threads)
