@@ -11,4 +11,5 @@ apprentice_library(apprentice_replay
     rate_limiter.cc
     table.cc
     checkpoint.cc
+    queue_table.cc
   DEPS apprentice_common apprentice_demos Threads::Threads)
