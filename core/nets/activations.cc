@@ -26,15 +26,26 @@ Activation ParseActivation(std::string_view name) {
 void ApplyActivation(Activation a, Matrix& z) {
   switch (a) {
     case Activation::kIdentity: break;
-    case Activation::kRelu: z = z.cwiseMax(0.0f); break;
+    case Activation::kRelu: {
+      // Plain loops: the compiler vectorises them; Eigen's select() is not vectorised.
+      float* d = z.data();
+      for (Eigen::Index i = 0, n = z.size(); i < n; ++i) d[i] = d[i] > 0.0f ? d[i] : 0.0f;
+      break;
+    }
     case Activation::kTanh: z = z.array().tanh(); break;
   }
 }
 
 void ActivationBackward(Activation a, const Matrix& y, Matrix& delta) {
+  eigen_assert(y.rows() == delta.rows() && y.cols() == delta.cols());
   switch (a) {
     case Activation::kIdentity: break;
-    case Activation::kRelu: delta = (y.array() > 0.0f).select(delta, 0.0f); break;
+    case Activation::kRelu: {
+      const float* a = y.data();
+      float* d = delta.data();
+      for (Eigen::Index i = 0, n = y.size(); i < n; ++i) d[i] = a[i] > 0.0f ? d[i] : 0.0f;
+      break;
+    }
     case Activation::kTanh: delta.array() *= 1.0f - y.array().square(); break;
   }
 }

@@ -18,7 +18,7 @@ QCritic::QCritic(const CriticSpec& spec, uint64_t seed)
   mlp_.Init(params_, rng, spec.output_init_scale);
 }
 
-const Matrix& QCritic::Forward(const MatrixRef& obs, const MatrixRef& act) {
+ConstRowVectorMap QCritic::Forward(const MatrixRef& obs, const MatrixRef& act) {
   if (obs.rows() != obs_dim_ || act.rows() != act_dim_ || obs.cols() != act.cols()) {
     throw Error(ErrorCode::kInvalidArgument,
                 fmt::format("q critic: obs {}x{} and act {}x{} do not fit obs_dim {} act_dim {}",
@@ -27,7 +27,8 @@ const Matrix& QCritic::Forward(const MatrixRef& obs, const MatrixRef& act) {
   Matrix& x = mlp_.input(static_cast<int>(obs.cols()));
   x.topRows(obs_dim_) = obs;
   x.bottomRows(act_dim_) = act;
-  return mlp_.Forward(params_);
+  const Matrix& q = mlp_.Forward(params_);
+  return ConstRowVectorMap(q.data(), q.cols());
 }
 
 const Matrix& QCritic::Backward(const RowVectorRef& dq, GradMode mode) {
@@ -48,7 +49,10 @@ ValueFunction::ValueFunction(const CriticSpec& spec, uint64_t seed) {
   mlp_.Init(params_, rng, spec.output_init_scale);
 }
 
-const Matrix& ValueFunction::Forward(const MatrixRef& obs) { return mlp_.Forward(params_, obs); }
+ConstRowVectorMap ValueFunction::Forward(const MatrixRef& obs) {
+  const Matrix& v = mlp_.Forward(params_, obs);
+  return ConstRowVectorMap(v.data(), v.cols());
+}
 
 void ValueFunction::Backward(const RowVectorRef& dv) {
   mlp_.Backward(params_, ConstMatrixMap(dv.data(), 1, dv.cols()), GradMode::kParams,

@@ -28,8 +28,8 @@ class QCritic {
   QCritic() = default;
   QCritic(const CriticSpec& spec, uint64_t seed);
 
-  // obs: obs_dim x B, act: act_dim x B. Returns Q, 1 x B.
-  const Matrix& Forward(const MatrixRef& obs, const MatrixRef& act);
+  // obs: obs_dim x B, act: act_dim x B. Returns Q (1 x B), a view valid until the next Forward.
+  ConstRowVectorMap Forward(const MatrixRef& obs, const MatrixRef& act);
   // dq: dL/dQ (1 x B) for the last Forward. Parameter gradients accumulate (unless kInputOnly);
   // returns dL/da (act_dim x B) for kParamsAndInput and kInputOnly, an empty matrix otherwise.
   const Matrix& Backward(const RowVectorRef& dq, GradMode mode);
@@ -54,7 +54,7 @@ class ValueFunction {
   ValueFunction() = default;
   ValueFunction(const CriticSpec& spec, uint64_t seed);
 
-  const Matrix& Forward(const MatrixRef& obs);  // V, 1 x B
+  ConstRowVectorMap Forward(const MatrixRef& obs);  // V (1 x B), valid until the next Forward
   void Backward(const RowVectorRef& dv);        // dL/dV (1 x B); parameter gradients accumulate
 
   Parameters& parameters() { return params_; }

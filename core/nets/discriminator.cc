@@ -17,7 +17,7 @@ Discriminator::Discriminator(const DiscriminatorSpec& spec, uint64_t seed)
   mlp_.Init(params_, rng);
 }
 
-const Matrix& Discriminator::Forward(const MatrixRef& obs, const MatrixRef& act) {
+ConstRowVectorMap Discriminator::Forward(const MatrixRef& obs, const MatrixRef& act) {
   if (obs.rows() != obs_dim_ || act.rows() != act_dim_ || obs.cols() != act.cols()) {
     throw Error(ErrorCode::kInvalidArgument,
                 fmt::format("discriminator: obs {}x{} and act {}x{} do not fit {} + {}",
@@ -26,7 +26,8 @@ const Matrix& Discriminator::Forward(const MatrixRef& obs, const MatrixRef& act)
   Matrix& x = mlp_.input(static_cast<int>(obs.cols()));
   x.topRows(obs_dim_) = obs;
   x.bottomRows(act_dim_) = act;
-  return mlp_.Forward(params_);
+  const Matrix& logits = mlp_.Forward(params_);
+  return ConstRowVectorMap(logits.data(), logits.cols());
 }
 
 void Discriminator::Backward(const RowVectorRef& d_logits) {

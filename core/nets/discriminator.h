@@ -24,7 +24,8 @@ class Discriminator {
   Discriminator() = default;
   Discriminator(const DiscriminatorSpec& spec, uint64_t seed);
 
-  const Matrix& Forward(const MatrixRef& obs, const MatrixRef& act);  // logits, 1 x B
+  // Logits (1 x B), a view valid until the next Forward.
+  ConstRowVectorMap Forward(const MatrixRef& obs, const MatrixRef& act);
   void Backward(const RowVectorRef& d_logits);  // parameter gradients accumulate
 
   Parameters& parameters() { return params_; }

@@ -72,7 +72,7 @@ const Matrix& Mlp::Forward(const Parameters& p) {
     Matrix& z = acts_[l + 1];
     z.resize(layer.out, batch);
     // Bias first, then the GEMM accumulates onto it (BLAS beta = 1): no separate bias pass.
-    z = b.replicate(1, batch);
+    for (Eigen::Index j = 0; j < batch; ++j) z.col(j) = b;  // replicate() is not vectorised
     z.noalias() += w * acts_[l];
     ApplyActivation(layer.activation, z);
   }
@@ -122,7 +122,7 @@ const Matrix& Mlp::Jvp(const Parameters& p, const float* tangent) {
     ConstVectorMap vb(tangent + layer.bias_offset, layer.out);
     Matrix& t = tangents_[l + 1];
     t.resize(layer.out, batch);
-    t = vb.replicate(1, batch);
+    for (Eigen::Index j = 0; j < batch; ++j) t.col(j) = vb;
     t.noalias() += vw * acts_[l];
     if (l > 0) {  // the input does not depend on the parameters: its tangent is zero
       ConstMatrixMap w(values + layer.weight_offset, layer.out, layer.in);

@@ -15,6 +15,7 @@ using MatrixMap = Eigen::Map<Matrix>;
 using ConstMatrixMap = Eigen::Map<const Matrix>;
 using VectorMap = Eigen::Map<Vector>;
 using ConstVectorMap = Eigen::Map<const Vector>;
+using ConstRowVectorMap = Eigen::Map<const RowVector>;  // a 1 x B network output, in place
 // Inputs: a Matrix, a Map or a block of columns binds without copying.
 using MatrixRef = Eigen::Ref<const Matrix>;
 using RowVectorRef = Eigen::Ref<const RowVector>;

@@ -241,7 +241,7 @@ TEST(DiscriminatorTest, LogitLossGradientMatchesFiniteDifferences) {
   const Matrix obs = RandomMatrix(4, 7, rng), act = RandomMatrix(2, 7, rng);
   RowVector d_expert, d_agent;
   auto loss = [&] {
-    const Matrix& logits = disc.Forward(obs, act);
+    const ConstRowVectorMap logits = disc.Forward(obs, act);
     return DiscriminatorLoss(logits.leftCols(3), logits.rightCols(4), d_expert, d_agent);
   };
   loss();

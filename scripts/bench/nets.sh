@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# nets: DDPG (256-256, batch 256) and PPO (64-64, batch 64) updates/s vs PyTorch CPU, 1 thread; sgemm peak
+#
+# Builds tests/nets/nets_bench into build/ (NETS_BENCH_BUILD overrides), then alternates rounds of
+# nets_bench (sgemm peak, DDPG, PPO) and scripts/bench/nets_torch.py (the same updates in
+# PyTorch) so both see the same machine load; every figure is the median over rounds of medians
+# of repeats. ddpg_ratio_vs_torch compares against the PyTorch update that does the same work
+# (critic frozen during the actor step); the CleanRL-style ratio is printed beside it.
+# gflops_fraction_of_sgemm = GEMM flops of one DDPG update * updates/s / sgemm peak.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+
+build=${NETS_BENCH_BUILD:-build}
+rounds=${NETS_BENCH_ROUNDS:-3}
+seconds=${NETS_BENCH_SECONDS:-1}
+# Debian's python3-torch lives in the system interpreter, which a pyenv shim may hide.
+python=/usr/bin/python3
+[ -x "$python" ] || python=python3
+
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
+
+log=$(mktemp /tmp/apprentice-nets-bench.XXXXXX.log)
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1 ||
+    { tail -n 20 "$log" >&2; echo "nets.sh: configure failed" >&2; exit 1; }
+fi
+cmake --build "$build" -j2 --target nets_bench >"$log" 2>&1 ||
+  { grep -E "error" "$log" | head -n 20 >&2; echo "nets.sh: build failed, see $log" >&2; exit 1; }
+rm -f "$log"
+"$python" -c "import torch" 2>/dev/null ||
+  { echo "nets.sh: PyTorch missing (scripts/setup.sh --bench installs python3-torch)" >&2; exit 1; }
+
+out=$(mktemp -d /tmp/apprentice-nets-bench.XXXXXX)
+trap 'rm -rf "$out"' EXIT
+echo "nets: $rounds rounds, single thread (OPENBLAS_NUM_THREADS=1, torch.set_num_threads(1))," \
+  "OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-unset}, $(getconf _NPROCESSORS_ONLN) cores, load $(cut -d' ' -f1 /proc/loadavg)"
+for ((r = 1; r <= rounds; r++)); do
+  "$build/bin/nets_bench" --seconds "$seconds" --repeats 3 >>"$out/apprentice.txt"
+  "$python" scripts/bench/nets_torch.py --seconds "$seconds" --repeats 3 >>"$out/torch.txt"
+done
+
+"$python" - "$out/apprentice.txt" "$out/torch.txt" <<'PY'
+import statistics, sys
+vals = {}
+for path in sys.argv[1:]:
+    for line in open(path):
+        key, _, value = line.strip().partition("=")
+        try:
+            vals.setdefault(key, []).append(float(value))
+        except ValueError:
+            vals[key] = [value]
+m = {k: statistics.median(v) if isinstance(v[0], float) else v[0] for k, v in vals.items()}
+ddpg, ppo = m["ddpg_updates_per_s"], m["ppo_updates_per_s"]
+t_ddpg, t_ddpg_cleanrl = m["torch_ddpg_frozen_critic_updates_per_s"], m["torch_ddpg_updates_per_s"]
+t_ppo = m["torch_ppo_updates_per_s"]
+fraction = m["ddpg_gflops"] / m["sgemm_gflops"]
+print(f"sgemm peak (1024^3, 1 thread):      {m['sgemm_gflops']:.1f} GFLOP/s")
+print(f"apprentice DDPG update:             {ddpg:.1f} /s  ({m['ddpg_mflop_per_update']:.1f} "
+      f"MFLOP of GEMMs, {m['ddpg_gflops']:.1f} GFLOP/s = {fraction:.2f} of sgemm peak)")
+print(f"torch {m['torch_version']} DDPG, same work:        {t_ddpg:.1f} /s  "
+      f"(ratio {ddpg / t_ddpg:.2f})")
+print(f"torch DDPG, CleanRL style:          {t_ddpg_cleanrl:.1f} /s  "
+      f"(ratio {ddpg / t_ddpg_cleanrl:.2f}; also computes the critic's weight gradients in the "
+      f"actor step)")
+print(f"apprentice PPO minibatch update:    {ppo:.1f} /s")
+print(f"torch PPO minibatch update:         {t_ppo:.1f} /s  (ratio {ppo / t_ppo:.2f})")
+print(f"RESULT nets ddpg_updates_per_s={ddpg:.1f} ddpg_ratio_vs_torch={ddpg / t_ddpg:.2f} "
+      f"ppo_ratio_vs_torch={ppo / t_ppo:.2f} gflops_fraction_of_sgemm={fraction:.2f}")
+PY

@@ -1,0 +1,213 @@
+// Benchmark of apprentice::nets for scripts/bench/nets.sh, single-threaded:
+//   sgemm  the machine's single-core sgemm peak (cblas_sgemm, 1024^3, column-major)
+//   ddpg   one DDPG update, batch 256, 256-256 actor and critic, Hopper sizes (obs 11, act 3):
+//          critic step on the TD target of the target nets, actor step through grad_a Q,
+//          Polyak updates of both targets
+//   ppo    one PPO minibatch update, batch 64, 64-64 tanh Gaussian policy and value net,
+//          clipped surrogate + value loss, joint grad-norm clipping, Adam
+// Prints "key=value" lines; rates are the median of --repeats timed runs of ~--seconds each.
+#include <cblas.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/nets/critic.h"
+#include "core/nets/deterministic_policy.h"
+#include "core/nets/gaussian_policy.h"
+#include "core/nets/losses.h"
+#include "core/nets/optimiser.h"
+
+namespace apprentice::nets {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Matrix Random(int rows, int cols, std::mt19937_64& rng) {
+  std::normal_distribution<float> normal;
+  Matrix m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = normal(rng);
+  return m;
+}
+
+// Median over repeats of (calls per second), each repeat sized to ~seconds.
+double Rate(const std::function<void()>& fn, double seconds, int repeats) {
+  for (int i = 0; i < 3; ++i) fn();
+  int n = 1;
+  double dt = 0;
+  for (;;) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < n; ++i) fn();
+    dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (dt > seconds / 4) break;
+    n *= 2;
+  }
+  n = std::max(1, static_cast<int>(n * seconds / dt));
+  std::vector<double> rates;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < n; ++i) fn();
+    rates.push_back(n / std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  std::sort(rates.begin(), rates.end());
+  return rates[rates.size() / 2];
+}
+
+struct Ddpg {
+  static constexpr int kObs = 11, kAct = 3, kBatch = 256;
+  static constexpr float kGamma = 0.99f, kTau = 0.005f;
+  DeterministicPolicy actor, actor_target;
+  QCritic critic, critic_target;
+  Adam actor_opt, critic_opt;
+  Matrix s, a, s2;
+  RowVector r, not_done, y, dq, dq_actor;
+
+  Ddpg()
+      : actor({.obs_dim = kObs, .act_dim = kAct, .hidden = {256, 256}}, 1),
+        actor_target(actor),
+        critic({.obs_dim = kObs, .act_dim = kAct, .hidden = {256, 256}}, 2),
+        critic_target(critic),
+        actor_opt(actor.parameters().layout(), {.learning_rate = 1e-4f}),
+        critic_opt(critic.parameters().layout(), {.learning_rate = 1e-3f}) {
+    std::mt19937_64 rng(3);
+    s = Random(kObs, kBatch, rng);
+    a = Random(kAct, kBatch, rng).array().tanh();
+    s2 = Random(kObs, kBatch, rng);
+    r = Random(1, kBatch, rng);
+    not_done = RowVector::Ones(kBatch);
+    dq_actor = RowVector::Constant(kBatch, -1.0f / kBatch);  // L_actor = -mean Q(s, pi(s))
+  }
+
+  void Update() {
+    // TD target y = r + gamma * (1 - done) * Q'(s', pi'(s')).
+    const Matrix& a2 = actor_target.Forward(s2);
+    y = r + kGamma * not_done.cwiseProduct(critic_target.Forward(s2, a2));
+    // Critic: mean (Q(s, a) - y)^2.
+    MseLoss(critic.Forward(s, a), y, dq);
+    critic.parameters().ZeroGrad();
+    critic.Backward(dq, GradMode::kParams);
+    critic_opt.Step(critic.parameters());
+    // Actor: -mean Q(s, pi(s)), chained through grad_a Q (no critic weight gradients).
+    const Matrix& pa = actor.Forward(s);
+    critic.Forward(s, pa);
+    const Matrix& da = critic.Backward(dq_actor, GradMode::kInputOnly);
+    actor.parameters().ZeroGrad();
+    actor.Backward(da);
+    actor_opt.Step(actor.parameters());
+    PolyakUpdate(actor.parameters(), actor_target.parameters(), kTau);
+    PolyakUpdate(critic.parameters(), critic_target.parameters(), kTau);
+  }
+
+  // The GEMM flops Update executes (what gflops_fraction_of_sgemm counts).
+  double Flops() const {
+    const Mlp& pi = actor.mlp();
+    const Mlp& q = critic.mlp();
+    return pi.ForwardFlops(kBatch) + q.ForwardFlops(kBatch)                        // target
+           + q.ForwardFlops(kBatch) + q.BackwardFlops(kBatch, GradMode::kParams)   // critic
+           + pi.ForwardFlops(kBatch) + q.ForwardFlops(kBatch) +
+           q.BackwardFlops(kBatch, GradMode::kInputOnly) +
+           pi.BackwardFlops(kBatch, GradMode::kParams);  // actor
+  }
+};
+
+struct Ppo {
+  static constexpr int kObs = 11, kAct = 3, kBatch = 64;
+  GaussianPolicy pi;
+  ValueFunction v;
+  Adam pi_opt, v_opt;
+  Matrix s, a;
+  RowVector old_logp, adv, ret, logp, entropy, d_logp, d_entropy, dv;
+
+  Ppo()
+      : pi({.obs_dim = kObs, .act_dim = kAct, .hidden = {64, 64}}, 4),
+        v({.obs_dim = kObs, .hidden = {64, 64}, .activation = Activation::kTanh}, 5),
+        pi_opt(pi.parameters().layout(), {.learning_rate = 3e-4f, .epsilon = 1e-5f}),
+        v_opt(v.parameters().layout(), {.learning_rate = 3e-4f, .epsilon = 1e-5f}) {
+    std::mt19937_64 rng(6);
+    s = Random(kObs, kBatch, rng);
+    a = Random(kAct, kBatch, rng);
+    old_logp = Random(1, kBatch, rng).array() - 3.0f;
+    adv = Random(1, kBatch, rng);
+    ret = Random(1, kBatch, rng);
+    d_entropy = RowVector::Zero(kBatch);  // entropy coefficient 0, as CleanRL's MuJoCo PPO
+  }
+
+  void Update() {
+    pi.Forward(s);
+    pi.LogProb(a, logp);
+    pi.Entropy(entropy);
+    PpoClipLoss(logp, old_logp, adv, 0.2f, d_logp);
+    pi.parameters().ZeroGrad();
+    pi.Backward(a, d_logp, d_entropy);
+    MseLoss(v.Forward(s), ret, dv, 0.5f * 0.5f);  // vf_coef 0.5 times 0.5 (V - R)^2
+    v.parameters().ZeroGrad();
+    v.Backward(dv);
+    ClipGradNorm({&pi.parameters(), &v.parameters()}, 0.5f);
+    pi_opt.Step(pi.parameters());
+    v_opt.Step(v.parameters());
+  }
+};
+
+double SgemmPeak(int n, double seconds, int repeats) {
+  std::mt19937_64 rng(7);
+  const Matrix a = Random(n, n, rng), b = Random(n, n, rng);
+  Matrix c(n, n);
+  const double rate = Rate(
+      [&] {
+        cblas_sgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, n, 1.0f, a.data(), n,
+                    b.data(), n, 0.0f, c.data(), n);
+      },
+      seconds, repeats);
+  return rate * 2.0 * n * n * n / 1e9;
+}
+
+}  // namespace
+}  // namespace apprentice::nets
+
+int main(int argc, char** argv) {
+  using namespace apprentice::nets;
+  double seconds = 1.0;
+  int repeats = 5;
+  std::vector<std::string> what;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--seconds" && i + 1 < argc) {
+      seconds = std::atof(argv[++i]);
+    } else if (arg == "--repeats" && i + 1 < argc) {
+      repeats = std::atoi(argv[++i]);
+    } else if (arg == "sgemm" || arg == "ddpg" || arg == "ppo") {
+      what.push_back(arg);
+    } else {
+      std::fprintf(stderr, "usage: nets_bench [sgemm] [ddpg] [ppo] [--seconds S] [--repeats N]\n");
+      return 2;
+    }
+  }
+  if (what.empty()) what = {"sgemm", "ddpg", "ppo"};
+  Eigen::setNbThreads(1);
+  const char* threads = std::getenv("OPENBLAS_NUM_THREADS");
+  if (threads == nullptr || std::string(threads) != "1") {
+    std::fprintf(stderr, "nets_bench: warning: OPENBLAS_NUM_THREADS is not 1\n");
+  }
+  for (const std::string& w : what) {
+    if (w == "sgemm") {
+      std::printf("sgemm_gflops=%.2f\n", SgemmPeak(1024, seconds, repeats));
+    } else if (w == "ddpg") {
+      Ddpg ddpg;
+      const double rate = Rate([&] { ddpg.Update(); }, seconds, repeats);
+      std::printf("ddpg_updates_per_s=%.1f\nddpg_mflop_per_update=%.2f\nddpg_gflops=%.2f\n", rate,
+                  ddpg.Flops() / 1e6, rate * ddpg.Flops() / 1e9);
+    } else {
+      Ppo ppo;
+      std::printf("ppo_updates_per_s=%.1f\n", Rate([&] { ppo.Update(); }, seconds, repeats));
+    }
+    std::fflush(stdout);
+  }
+  return 0;
+}
