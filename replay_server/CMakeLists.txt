@@ -13,3 +13,11 @@ apprentice_library(apprentice_replay
     checkpoint.cc
     queue_table.cc
   DEPS apprentice_common apprentice_demos Threads::Threads)
+
+# The DDS edge and the process (core/dds and core/runtime are built by now).
+apprentice_library(apprentice_replay_service
+  SOURCES replay_service.cc
+  DEPS apprentice_replay apprentice_dds apprentice_runtime)
+apprentice_executable(apprentice-replay-server
+  SOURCES main.cc
+  DEPS apprentice_replay_service CLI11::CLI11)

@@ -4,3 +4,5 @@ foreach(name sum_tree min_tree prioritized_selector uniform_selector beta_schedu
   apprentice_test(replay_${name}_test SOURCES ${name}_test.cc DEPS apprentice_replay
     LABELS unit TIMEOUT 60)
 endforeach()
+apprentice_test(replay_service_test SOURCES replay_service_test.cc DEPS apprentice_replay_service
+  LABELS unit TIMEOUT 60)

@@ -1,0 +1,81 @@
+// apprentice-replay-server: prioritized replay seeded with demonstrations, served over DDS.
+//   apprentice-replay-server --config configs/x.yaml [--resume] [--set replay.tables.prioritized.capacity=200000]
+// Checkpoints: every replay.checkpoint.every_s seconds, on SIGTERM/SIGINT, and on the
+// "checkpoint" control command; --resume restores replay.checkpoint.path at start.
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "core/common/error.h"
+#include "core/common/logging.h"
+#include "core/common/signals.h"
+#include "core/dds/node.h"
+#include "core/runtime/control_listener.h"
+#include "core/runtime/process_options.h"
+#include "replay_server/replay_service.h"
+
+using namespace apprentice;
+
+int main(int argc, char** argv) {
+  CLI::App app{"apprentice-replay-server: prioritized replay with demonstrations over DDS"};
+  runtime::CommonOptions common;
+  runtime::AddCommonOptions(app, common);
+  bool resume = false;
+  app.add_flag("--resume", resume, "restore replay.checkpoint.path before serving");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    InitLogging("replay", common.log_level);
+    InstallTerminationHandlers();
+    const Config config = runtime::LoadConfig(common);
+    replay::ReplayServiceConfig service_config = replay::ReplayServiceConfigFrom(config);
+    dds::Node node({runtime::DomainId(config), runtime::RunName(config),
+                    runtime::SenderId(common, "replay")});
+    replay::ReplayService service(node, service_config);
+    if (resume) {
+      if (service_config.checkpoint_path.empty()) {
+        throw Error(ErrorCode::kConfig, config.source() +
+                                            ": field 'replay.checkpoint.path': required by --resume");
+      }
+      if (std::filesystem::exists(service_config.checkpoint_path)) {
+        service.RestoreFrom(service_config.checkpoint_path);
+      } else {
+        spdlog::warn("--resume: no checkpoint at {} yet; starting empty",
+                     service_config.checkpoint_path);
+      }
+    }
+    runtime::ControlListener control(node, "replay");
+    service.Start();
+    spdlog::info("serving run '{}' (obs {} act {})", node.run_id(), service_config.obs_dim,
+                 service_config.act_dim);
+    auto last_checkpoint = std::chrono::steady_clock::now();
+    bool stop = false;
+    while (!stop && !TerminationRequested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      bool checkpoint = false;
+      for (runtime::Command c : control.Poll()) {
+        if (c == runtime::Command::kStop) stop = true;
+        if (c == runtime::Command::kCheckpoint) checkpoint = true;
+      }
+      const double since =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count();
+      if (service_config.checkpoint_every_s > 0 && since >= service_config.checkpoint_every_s) {
+        checkpoint = true;
+      }
+      if (checkpoint) {
+        service.WriteCheckpointNow();
+        last_checkpoint = std::chrono::steady_clock::now();
+      }
+    }
+    spdlog::info("stopping ({})", stop ? "stop command" : "signal");
+    service.Stop();
+    service.WriteCheckpointNow();
+    return 0;
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    return ExitCodeFor(e.code());
+  }
+}

@@ -1,0 +1,359 @@
+#include "replay_server/replay_service.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/common/error.h"
+#include "core/common/logging.h"
+#include "core/demos/reader.h"
+#include "core/dds/reader.h"
+#include "core/dds/sequence.h"
+#include "core/dds/writer.h"
+#include "replay_server/checkpoint.h"
+
+namespace apprentice::replay {
+namespace {
+
+using std::chrono::milliseconds;
+
+TableOptions TableOptionsFrom(const Config& c, const std::string& name, uint32_t od, uint32_t ad) {
+  TableOptions o;
+  o.name = name;
+  o.selector = name == "uniform" ? "uniform" : "prioritized";
+  o.obs_dim = od;
+  o.act_dim = ad;
+  o.capacity = c.Get<uint64_t>("capacity", o.capacity);
+  o.alpha = c.Get<double>("alpha", o.alpha);
+  o.beta0 = c.Get<double>("beta0", o.beta0);
+  o.beta_anneal_batches = c.Get<uint64_t>("beta_anneal_batches", o.beta_anneal_batches);
+  o.initial_priority = c.Get<double>("initial_priority", o.initial_priority);
+  o.demo_bonus = c.Get<double>("demo_bonus", o.demo_bonus);
+  o.max_chunk_steps = c.Get<uint32_t>("max_chunk_steps", o.max_chunk_steps);
+  o.max_batch_size = c.Get<uint32_t>("max_batch_size", o.max_batch_size);
+  o.max_sequence_length = c.Get<uint32_t>("max_sequence_length", o.max_sequence_length);
+  o.accept_evaluation_chunks = c.Get<bool>("accept_evaluation_chunks", false);
+  o.rate_limiter.samples_per_insert = c.Get<double>("samples_per_insert", 0.0);
+  o.rate_limiter.min_size_to_sample = c.Get<uint64_t>("min_size_to_sample", 1000);
+  o.rate_limiter.error_buffer = c.Get<double>("error_buffer", 0.0);
+  o.seed = c.Get<uint64_t>("seed", 1);
+  return o;
+}
+
+dds::ValidationLimits Limits(const ReplayServiceConfig& c) {
+  dds::ValidationLimits l;
+  l.obs_dim = c.obs_dim;
+  l.act_dim = c.act_dim;
+  uint32_t chunk = c.queue_enabled ? c.queue.max_chunk_steps : 1;
+  for (const auto& t : c.tables) chunk = std::max(chunk, t.max_chunk_steps);
+  l.max_chunk_steps = chunk;
+  return l;
+}
+
+ChunkView ViewOf(const dds::TrajectoryChunk& s) {
+  ChunkView v;
+  v.sender_id = dds::GetString(s.header.sender_id);
+  v.env_index = s.env_index;
+  v.episode_id = s.episode_id;
+  v.policy_version = s.policy_version;
+  v.obs_dim = s.obs_dim;
+  v.act_dim = s.act_dim;
+  v.num_steps = s.num_steps;
+  v.evaluation = s.evaluation;
+  v.observations = dds::View(s.observations);
+  v.actions = dds::View(s.actions);
+  v.rewards = dds::View(s.rewards);
+  v.dense_rewards = dds::View(s.dense_rewards);
+  v.behaviour_log_probs = dds::View(s.behaviour_log_probs);
+  v.step_flags = dds::View(s.step_flags);
+  v.boundary_steps = dds::View(s.boundary_steps);
+  v.boundary_next_observations = dds::View(s.boundary_next_observations);
+  return v;
+}
+
+apprentice_msg_SampleStatus WireStatus(Status s) {
+  switch (s) {
+    case Status::kOk: return apprentice_msg_SAMPLE_OK;
+    case Status::kNotReady: return apprentice_msg_SAMPLE_NOT_READY;
+    case Status::kClosed: return apprentice_msg_SAMPLE_SHUTTING_DOWN;
+    default: return apprentice_msg_SAMPLE_BAD_REQUEST;
+  }
+}
+
+}  // namespace
+
+ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
+  const Config r = config.Section("replay");
+  ReplayServiceConfig c;
+  c.obs_dim = r.Get<uint32_t>("obs_dim");
+  c.act_dim = r.Get<uint32_t>("act_dim");
+  c.task = r.Get<std::string>("task", "");
+  c.demos_path = r.Get<std::string>("demos", "");
+  c.insert_timeout = milliseconds(r.Get<int64_t>("insert_timeout_ms", 200));
+  c.max_request_wait = milliseconds(r.Get<int64_t>("max_request_wait_ms", 1000));
+  c.checkpoint_path = r.Get<std::string>("checkpoint.path", "");
+  c.checkpoint_every_s = r.Get<double>("checkpoint.every_s", 300.0);
+  for (const char* name : {"prioritized", "uniform"}) {
+    const std::string key = std::string("tables.") + name;
+    const bool enabled = r.Get<bool>(key + ".enabled", std::string(name) == "prioritized");
+    if (enabled) c.tables.push_back(TableOptionsFrom(r.Section(key), name, c.obs_dim, c.act_dim));
+  }
+  const Config q = r.Section("tables.queue");
+  c.queue_enabled = q.Get<bool>("enabled", false);
+  c.queue.obs_dim = c.obs_dim;
+  c.queue.act_dim = c.act_dim;
+  c.queue.capacity = q.Get<uint64_t>("capacity", c.queue.capacity);
+  c.queue.max_chunk_steps = q.Get<uint32_t>("max_chunk_steps", c.queue.max_chunk_steps);
+  c.queue.max_batch_size = q.Get<uint32_t>("max_batch_size", c.queue.max_batch_size);
+  c.queue.max_sequence_length = q.Get<uint32_t>("max_sequence_length", c.queue.max_sequence_length);
+  return c;
+}
+
+ReplayService::ReplayService(dds::Node& node, ReplayServiceConfig config)
+    : node_(node), config_(std::move(config)) {
+  demos::DemoDataset demos;
+  const bool have_demos = !config_.demos_path.empty();
+  if (have_demos) {
+    demos::ReadOptions ro;
+    ro.expected_obs_dim = static_cast<int>(config_.obs_dim);
+    ro.expected_act_dim = static_cast<int>(config_.act_dim);
+    ro.task_name = config_.task;
+    demos = demos::ReadDataset(config_.demos_path, ro);
+    spdlog::info("loaded {} demonstration steps ({} episodes) from {}", demos.size(),
+                 demos.Episodes().size(), config_.demos_path);
+  }
+  for (const TableOptions& o : config_.tables) {
+    tables_.push_back(std::make_unique<Table>(o, have_demos ? &demos : nullptr));
+  }
+  if (config_.queue_enabled) queue_ = std::make_unique<QueueTable>(config_.queue);
+  if (tables_.empty() && !queue_) {
+    throw Error(ErrorCode::kConfig, "replay: no table enabled (replay.tables.*.enabled)");
+  }
+}
+
+ReplayService::~ReplayService() { Stop(); }
+
+Table* ReplayService::table(const std::string& name) {
+  for (auto& t : tables_) {
+    if (t->options().name == name) return t.get();
+  }
+  return nullptr;
+}
+
+void ReplayService::Start() {
+  if (running_.exchange(true)) return;
+  threads_.emplace_back([this] { ChunkLoop(); });
+  threads_.emplace_back([this] { RequestLoop(); });
+  threads_.emplace_back([this] { PriorityLoop(); });
+  threads_.emplace_back([this] { StatsLoop(); });
+}
+
+void ReplayService::Stop() {
+  for (auto& t : tables_) t->Close();
+  if (queue_) queue_->Close();
+  running_ = false;
+  for (auto& t : threads_) {
+    if (t.joinable()) t.join();
+  }
+  threads_.clear();
+}
+
+void ReplayService::WriteCheckpointNow() {
+  if (config_.checkpoint_path.empty()) return;
+  std::vector<TableState> states;
+  for (auto& t : tables_) states.push_back(t->Checkpoint());  // each locks only to copy
+  const auto start = std::chrono::steady_clock::now();
+  WriteCheckpoint(config_.checkpoint_path, states);
+  spdlog::info("checkpoint written to {} in {:.3f} s", config_.checkpoint_path,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+void ReplayService::RestoreFrom(const std::string& path) {
+  const std::vector<TableState> states = ReadCheckpoint(path);
+  for (const TableState& s : states) {
+    Table* t = table(s.options.name);
+    if (t == nullptr) {
+      spdlog::warn("checkpoint {} holds table '{}' that this config does not enable; skipped", path,
+                   s.options.name);
+      continue;
+    }
+    t->Restore(s);
+    spdlog::info("restored table '{}' ({} steps) from {}", s.options.name, t->Stats().size, path);
+  }
+}
+
+void ReplayService::ChunkLoop() {
+  dds::Reader<dds::TrajectoryChunk> reader(node_);
+  dds::Validator<dds::TrajectoryChunk> validator(node_.run_id(), Limits(config_), &dds_rejects_);
+  while (running_) {
+    if (!reader.Wait(milliseconds(100))) continue;
+    reader.TakeValid(validator, [&](const dds::TrajectoryChunk& s) {
+      const ChunkView view = ViewOf(s);  // points into the loan: no copy before storage
+      for (auto& t : tables_) t->Insert(view, config_.insert_timeout);
+      if (queue_) queue_->Insert(view);
+    });
+  }
+}
+
+void ReplayService::RequestLoop() {
+  dds::Reader<dds::SampleRequest> reader(node_);
+  dds::Writer<dds::SampleReply> writer(node_);
+  dds::ValidationLimits limits = Limits(config_);
+  dds::RejectCounters* counters = &dds_rejects_;
+  dds::Validator<dds::SampleRequest> validator(node_.run_id(), limits, counters);
+  SampleBatch batch;
+  std::vector<dds::SampleRequest> pending;
+  while (running_) {
+    if (!reader.Wait(milliseconds(100))) continue;
+    pending.clear();
+    std::vector<std::string> bad;  // requests with our run id but malformed content
+    reader.Take([&](const dds::SampleRequest& s) {
+      if (validator.Accept(s)) {
+        pending.push_back(s);  // plain struct with bounded strings: safe to copy
+      } else if (dds::GetString(s.header.run_id) == node_.run_id() &&
+                 validator.last_rejection() &&
+                 validator.last_rejection()->reason != dds::RejectReason::kDuplicate &&
+                 validator.last_rejection()->reason != dds::RejectReason::kOutOfOrder &&
+                 validator.last_rejection()->reason != dds::RejectReason::kStaleSender) {
+        dds::SampleRequest copy = s;
+        pending.push_back(copy);
+        pending.back().batch_size = 0;  // marks "bad request" below
+        bad.push_back(validator.last_rejection()->detail);
+      }
+    });
+    size_t bad_index = 0;
+    for (const dds::SampleRequest& req : pending) {
+      dds::SampleReply reply{};
+      reply.request_id = req.request_id;
+      dds::SetString(reply.requester_id, dds::GetString(req.header.sender_id));
+      const std::string table_name(dds::GetString(req.table));
+      dds::SetString(reply.table, table_name);
+      reply.obs_dim = config_.obs_dim;
+      reply.act_dim = config_.act_dim;
+      std::string message;
+      Status status = Status::kBadRequest;
+      SampleSpec spec;
+      spec.batch_size = req.batch_size;
+      spec.sequence_length = req.sequence_length;
+      spec.min_demo_fraction = req.min_demo_fraction;
+      spec.timeout = std::min(milliseconds(req.timeout_ms), config_.max_request_wait);
+      if (req.batch_size == 0) {
+        message = bad_index < bad.size() ? bad[bad_index++] : "malformed request";
+      } else if (table_name == "queue" && queue_) {
+        status = queue_->Sample(spec, req.policy_version, req.max_policy_lag, &batch, &message);
+      } else if (Table* t = table(table_name)) {
+        status = t->Sample(spec, &batch, &message);
+      } else {
+        message = "no table '" + table_name + "'";
+      }
+      reply.status = WireStatus(status);
+      dds::SetString(reply.message, message);
+      if (status == Status::kOk) {
+        reply.batch_size = batch.batch_size;
+        reply.sequence_length = batch.sequence_length;
+        dds::Borrow(reply.keys, batch.keys);
+        dds::Borrow(reply.probabilities, batch.probabilities);
+        dds::Borrow(reply.importance_weights, batch.importance_weights);
+        dds::Borrow(reply.is_demo, batch.is_demo);
+        dds::Borrow(reply.lengths, batch.lengths);
+        dds::Borrow(reply.policy_versions, batch.policy_versions);
+        dds::Borrow(reply.observations, batch.observations);
+        dds::Borrow(reply.actions, batch.actions);
+        dds::Borrow(reply.rewards, batch.rewards);
+        dds::Borrow(reply.dense_rewards, batch.dense_rewards);
+        dds::Borrow(reply.behaviour_log_probs, batch.behaviour_log_probs);
+        dds::Borrow(reply.step_flags, batch.step_flags);
+      }
+      if (writer.Write(reply) == dds::WriteResult::kOk) ++replies_sent_;
+    }
+  }
+}
+
+void ReplayService::PriorityLoop() {
+  dds::Reader<dds::PriorityUpdate> reader(node_);
+  dds::Validator<dds::PriorityUpdate> validator(node_.run_id(), Limits(config_), &dds_rejects_);
+  while (running_) {
+    if (!reader.Wait(milliseconds(100))) continue;
+    reader.TakeValid(validator, [&](const dds::PriorityUpdate& s) {
+      if (Table* t = table(std::string(dds::GetString(s.table)))) {
+        t->UpdatePriorities(dds::View(s.keys), dds::View(s.priorities));
+      }
+    });
+  }
+}
+
+void ReplayService::StatsLoop() {
+  dds::Writer<dds::ReplayStats> writer(node_);
+  RateWindow window;
+  auto next = std::chrono::steady_clock::now();
+  while (running_) {
+    next += std::chrono::seconds(1);
+    while (running_ && std::chrono::steady_clock::now() < next) {
+      std::this_thread::sleep_for(milliseconds(50));
+    }
+    TableStats total;
+    std::vector<TableStats> all;
+    for (auto& t : tables_) all.push_back(t->Stats());
+    if (queue_) all.push_back(queue_->Stats());
+    std::vector<std::string> names;
+    std::vector<double> values;
+    auto extra = [&](std::string n, double v) {
+      names.push_back(std::move(n));
+      values.push_back(v);
+    };
+    double weight_sum = 0.0;
+    for (const TableStats& s : all) {
+      total.size += s.size;
+      total.demo_count += s.demo_count;
+      total.capacity += s.capacity;
+      total.total_inserts += s.total_inserts;
+      total.total_samples += s.total_samples;
+      total.rate_limiter_waits += s.rate_limiter_waits;
+      total.evicted_key_updates += s.evicted_key_updates;
+      total.priority_max = std::max(total.priority_max, s.priority_max);
+      weight_sum += s.weight_mean * static_cast<double>(s.size);
+      for (int r = 0; r < kNumRejectReasons; ++r) total.rejects[r] += s.rejects[r];
+      extra(s.name + ".size", static_cast<double>(s.size));
+      extra(s.name + ".samples", static_cast<double>(s.total_samples));
+      extra(s.name + ".not_ready", static_cast<double>(s.not_ready));
+      extra(s.name + ".beta", s.beta);
+      extra(s.name + ".stale_dropped", static_cast<double>(s.stale_dropped));
+      extra(s.name + ".rate_limiter_wait_s", s.rate_limiter_wait_s);
+    }
+    const RateWindow::Rates rates = window.Update(total, std::chrono::steady_clock::now());
+    std::vector<std::string> reject_names;
+    std::vector<double> reject_values;
+    for (int r = 0; r < kNumRejectReasons; ++r) {
+      reject_names.push_back(RejectReasonName(static_cast<RejectReason>(r)));
+      reject_values.push_back(static_cast<double>(total.rejects[r]));
+    }
+    for (const auto& [name, count] : dds_rejects_.Snapshot()) {
+      reject_names.push_back("dds." + name);
+      reject_values.push_back(static_cast<double>(count));
+    }
+    std::vector<dds::NamedValue> rejects(reject_names.size()), extras(names.size());
+    for (size_t i = 0; i < rejects.size(); ++i) {
+      dds::SetString(rejects[i].name, reject_names[i]);
+      rejects[i].value = reject_values[i];
+    }
+    for (size_t i = 0; i < extras.size(); ++i) {
+      dds::SetString(extras[i].name, names[i]);
+      extras[i].value = values[i];
+    }
+    dds::ReplayStats msg{};
+    msg.size = total.size;
+    msg.demo_count = total.demo_count;
+    msg.capacity = total.capacity;
+    msg.total_inserts = total.total_inserts;
+    msg.inserts_per_s = rates.inserts_per_s;
+    msg.samples_per_s = rates.samples_per_s;
+    msg.priority_mean = total.size > 0 ? weight_sum / static_cast<double>(total.size) : 0.0;
+    msg.priority_max = total.priority_max;
+    msg.rate_limiter_waits = total.rate_limiter_waits;
+    msg.evicted_key_updates = total.evicted_key_updates;
+    dds::Borrow(msg.rejects, rejects);
+    dds::Borrow(msg.extra, extras);
+    writer.Write(msg);
+  }
+}
+
+}  // namespace apprentice::replay

@@ -1,0 +1,86 @@
+// The replay server's DDS edge: trajectory chunks in, sample requests answered, priority
+// updates applied, stats out. Tables stay DDS-free; conversion between DDS samples and table
+// calls happens here, once.
+//
+// Threads (started by Start(), joined by Stop()): one per input topic — chunks, sample
+// requests, priority updates — and one for stats (about 1 Hz). Every received sample is
+// validated (core/dds/validation.h: run id, sequence, content) and rejects are counted per
+// reason; tables validate chunk content again against their own dims. Every sample request gets
+// a reply: OK, NOT_READY (timeout), BAD_REQUEST or SHUTTING_DOWN — never silence. Requests are
+// served one at a time, each waiting at most min(timeout_ms, max_request_wait).
+//
+// Thread-safety: Start/Stop/Checkpoint from one controlling thread; Checkpoint() may run while
+// the service threads work (tables lock only for their copy).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/common/config.h"
+#include "core/dds/node.h"
+#include "core/dds/validation.h"
+#include "replay_server/queue_table.h"
+#include "replay_server/table.h"
+
+namespace apprentice::replay {
+
+struct ReplayServiceConfig {
+  uint32_t obs_dim = 0;
+  uint32_t act_dim = 0;
+  std::string task;                        // for messages only
+  std::string demos_path;                  // "" = no demonstrations
+  std::vector<TableOptions> tables;        // "prioritized" and/or "uniform"
+  bool queue_enabled = false;
+  QueueOptions queue;
+  std::chrono::milliseconds insert_timeout{200};
+  std::chrono::milliseconds max_request_wait{1000};
+  std::string checkpoint_path;             // "" = no checkpoints
+  double checkpoint_every_s = 300.0;       // ≤ 0: only on signal/command
+};
+
+// Reads the `replay` section (see replay_server/README.md for the keys). Error(kConfig).
+ReplayServiceConfig ReplayServiceConfigFrom(const Config& config);
+
+class ReplayService {
+ public:
+  // Builds the tables (loading demos into each non-queue table). Error on bad options or demos.
+  ReplayService(dds::Node& node, ReplayServiceConfig config);
+  ~ReplayService();
+  ReplayService(const ReplayService&) = delete;
+  ReplayService& operator=(const ReplayService&) = delete;
+
+  void Start();
+  // Closes the tables (waiters get SHUTTING_DOWN), stops and joins the threads. Idempotent.
+  void Stop();
+
+  // Writes every table's state to config.checkpoint_path (atomic). Returns the bytes written.
+  void WriteCheckpointNow();
+  // Replaces the tables' contents from the checkpoint file (before Start()).
+  void RestoreFrom(const std::string& path);
+
+  Table* table(const std::string& name);
+  QueueTable* queue() { return queue_.get(); }
+  const dds::RejectCounters& dds_rejects() const { return dds_rejects_; }
+  uint64_t replies_sent() const { return replies_sent_.load(); }
+
+ private:
+  void ChunkLoop();
+  void RequestLoop();
+  void PriorityLoop();
+  void StatsLoop();
+
+  dds::Node& node_;
+  ReplayServiceConfig config_;
+  std::vector<std::unique_ptr<Table>> tables_;
+  std::unique_ptr<QueueTable> queue_;
+  dds::RejectCounters dds_rejects_;
+  std::atomic<bool> running_{false};
+  std::atomic<uint64_t> replies_sent_{0};
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace apprentice::replay

@@ -1,0 +1,166 @@
+// End to end inside one process: a fake actor and a fake learner talk to the replay service over
+// loopback DDS (a run id of their own, so concurrent tests never meet).
+#include "replay_server/replay_service.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <optional>
+#include <thread>
+
+#include "core/dds/reader.h"
+#include "core/dds/sequence.h"
+#include "core/dds/writer.h"
+#include "tests/replay/test_util.h"
+
+namespace apprentice::replay {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string RunId() {
+  return "replay-svc-" + std::to_string(::getpid()) + "-" +
+         std::to_string(std::chrono::steady_clock::now().time_since_epoch().count() % 1000000);
+}
+
+struct Reply {
+  apprentice_msg_SampleStatus status;
+  uint32_t batch_size;
+  std::vector<uint64_t> keys;
+  std::vector<uint32_t> lengths;
+  std::string message;
+};
+
+class ReplayServiceTest : public ::testing::Test {
+ protected:
+  ReplayServiceTest()
+      : run_(RunId()),
+        server_node_({0, run_, "replay-0"}),
+        actor_node_({0, run_, "actor-0"}),
+        learner_node_({0, run_, "learner-0"}) {}
+
+  ReplayServiceConfig Config() {
+    ReplayServiceConfig c;
+    c.obs_dim = 2;
+    c.act_dim = 1;
+    TableOptions t;
+    t.obs_dim = 2;
+    t.act_dim = 1;
+    t.capacity = 1000;
+    t.max_chunk_steps = 50;
+    t.max_batch_size = 64;
+    t.max_sequence_length = 11;
+    t.rate_limiter.min_size_to_sample = 10;
+    c.tables.push_back(t);
+    return c;
+  }
+
+  std::optional<Reply> Request(dds::Writer<dds::SampleRequest>& w, dds::Reader<dds::SampleReply>& r,
+                               uint64_t id, uint32_t batch, uint32_t timeout_ms,
+                               const char* table = "prioritized") {
+    dds::SampleRequest req{};
+    req.request_id = id;
+    dds::SetString(req.table, table);
+    req.batch_size = batch;
+    req.sequence_length = 4;
+    req.timeout_ms = timeout_ms;
+    w.Write(req);
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    std::optional<Reply> got;
+    while (!got && std::chrono::steady_clock::now() < deadline) {
+      if (!r.Wait(200ms)) continue;
+      r.Take([&](const dds::SampleReply& s) {
+        if (s.request_id != id) return;
+        Reply rep;
+        rep.status = s.status;
+        rep.batch_size = s.batch_size;
+        auto k = dds::View(s.keys);
+        rep.keys.assign(k.begin(), k.end());
+        auto l = dds::View(s.lengths);
+        rep.lengths.assign(l.begin(), l.end());
+        rep.message = std::string(dds::GetString(s.message));
+        got = rep;
+      });
+    }
+    return got;
+  }
+
+  std::string run_;
+  dds::Node server_node_, actor_node_, learner_node_;
+};
+
+TEST_F(ReplayServiceTest, ActorToLearnerRoundTrip) {
+  ReplayService service(server_node_, Config());
+  service.Start();
+  dds::Writer<dds::TrajectoryChunk> actor(actor_node_);
+  dds::Writer<dds::SampleRequest> requests(learner_node_);
+  dds::Reader<dds::SampleReply> replies(learner_node_);
+  dds::Writer<dds::PriorityUpdate> updates(learner_node_);
+  ASSERT_TRUE(actor.WaitForReaders(1, 5s));
+  ASSERT_TRUE(requests.WaitForReaders(1, 5s));
+  ASSERT_TRUE(updates.WaitForReaders(1, 5s));
+
+  // Empty table: an answer "not ready", not silence.
+  auto r = Request(requests, replies, 1, 8, 50);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->status, apprentice_msg_SAMPLE_NOT_READY);
+  // Unknown table: bad request.
+  r = Request(requests, replies, 2, 8, 50, "nope");
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->status, apprentice_msg_SAMPLE_BAD_REQUEST);
+
+  auto owned = testing::MakeChunk(2, 1, 20, 0, true, {{9, step_flags::kTerminated}});
+  owned.sender = "actor-0";
+  auto bad = testing::MakeChunk(2, 1, 5, 0);
+  bad.flags[2] = 2;  // an end not listed in boundary_steps
+  for (auto* c : {&owned, &bad}) {
+    dds::TrajectoryChunk msg{};
+    msg.obs_dim = 2;
+    msg.act_dim = 1;
+    msg.num_steps = c->num_steps();
+    msg.episode_id = 1;
+    msg.policy_version = 3;
+    dds::Borrow(msg.observations, c->observations);
+    dds::Borrow(msg.actions, c->actions);
+    dds::Borrow(msg.rewards, c->rewards);
+    dds::Borrow(msg.dense_rewards, c->dense_rewards);
+    dds::Borrow(msg.step_flags, c->flags);
+    dds::Borrow(msg.boundary_steps, c->boundary_steps);
+    dds::Borrow(msg.boundary_next_observations, c->boundary_next_observations);
+    ASSERT_EQ(actor.Write(msg), dds::WriteResult::kOk);
+  }
+  // The sample waits (inside its timeout) until the chunk is stored.
+  r = Request(requests, replies, 3, 16, 2000);
+  ASSERT_TRUE(r.has_value());
+  ASSERT_EQ(r->status, apprentice_msg_SAMPLE_OK) << r->message;
+  ASSERT_EQ(r->batch_size, 16u);
+  for (size_t i = 0; i < 16; ++i) {
+    ASSERT_LT(r->keys[i], 20u);
+    EXPECT_EQ(r->lengths[i], std::min<uint32_t>(3, (r->keys[i] <= 9 ? 10 : 20) - r->keys[i]));
+  }
+  dds::PriorityUpdate up{};
+  dds::SetString(up.table, "prioritized");
+  std::vector<uint64_t> keys = {r->keys[0], 5000};
+  std::vector<float> prios = {7.0f, 1.0f};
+  dds::Borrow(up.keys, keys);
+  dds::Borrow(up.priorities, prios);
+  updates.Write(up);
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (std::chrono::steady_clock::now() < deadline &&
+         service.table("prioritized")->Stats().invalid_priority_updates == 0) {
+    std::this_thread::sleep_for(20ms);
+  }
+  const TableStats s = service.table("prioritized")->Stats();
+  EXPECT_EQ(s.priority_updates, 1u);
+  EXPECT_EQ(s.invalid_priority_updates, 1u);  // key 5000 was never issued
+  EXPECT_DOUBLE_EQ(s.priority_max, 7.0);
+  EXPECT_EQ(s.size, 20u);
+  EXPECT_EQ(service.dds_rejects().Total(), 1u);  // the malformed chunk, rejected at the edge
+  service.Stop();
+  // After Stop a pending request cannot be answered: the service is gone. Checkpoint still works.
+  EXPECT_GE(service.replies_sent(), 3u);
+}
+
+}  // namespace
+}  // namespace apprentice::replay
