@@ -39,6 +39,7 @@ apprentice_library(apprentice_envs
     cart_pole.cc
     mountain_car.cc
     sparse_reward.cc
+    insertion.cc
     registry.cc
     batched_env.cc
     ${APPRENTICE_ENV_EMBEDDED}

@@ -47,6 +47,12 @@ void MujocoEnv::Simulate(std::span<const float> action, bool post_constraint) {
   const mjModel* m = model();
   mjData* d = data_.get();
   for (int i = 0; i < m->nu; ++i) d->ctrl[i] = action[i];
+  StepPhysics(post_constraint);
+}
+
+void MujocoEnv::StepPhysics(bool post_constraint) {
+  const mjModel* m = model();
+  mjData* d = data_.get();
   for (int i = 0; i < frame_skip_; ++i) mj_step(m, d);
   if (post_constraint) mj_rnePostConstraint(m, d);
 }

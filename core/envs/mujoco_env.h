@@ -39,6 +39,8 @@ class MujocoEnv : public EpisodicEnv {
   // post_constraint set it also computes cfrc_ext / cacc (mj_rnePostConstraint), which tasks
   // with contact-force terms need.
   void Simulate(std::span<const float> action, bool post_constraint = false);
+  // frame_skip × mj_step with ctrl as it is (for tasks that compute ctrl themselves).
+  void StepPhysics(bool post_constraint = false);
   // qpos = qpos0 + U(-qpos_scale, qpos_scale); qvel = 0 + noise of qvel_scale (uniform range or
   // normal σ); then mj_forward.
   void ResetWithNoise(Rng& rng, double qpos_scale, double qvel_scale, Noise qvel_noise);

@@ -7,6 +7,7 @@
 #include "core/envs/cart_pole.h"
 #include "core/envs/half_cheetah.h"
 #include "core/envs/hopper.h"
+#include "core/envs/insertion.h"
 #include "core/envs/inverted_double_pendulum.h"
 #include "core/envs/inverted_pendulum.h"
 #include "core/envs/mountain_car.h"
@@ -70,6 +71,11 @@ std::unique_ptr<Env> DoublePendulumSparse4(const Config& config) {
                                            "inverted-double-pendulum-sparse4");
 }
 
+template <InsertionEnv::Kind kind, bool shaped>
+std::unique_ptr<Env> Insertion(const Config& config) {
+  return std::make_unique<InsertionEnv>(kind, shaped, config);
+}
+
 }  // namespace
 
 std::span<const TaskEntry> Tasks() {
@@ -104,6 +110,14 @@ std::span<const TaskEntry> Tasks() {
       {"reacher-sparse1", "TYPE1: +1 and done within 0.01 for 5 steps (sparse_threshold, "
                           "sparse_steps)",
        ReacherSparse1},
+      {"peg-insertion", "7-DoF arm peg-in-hole, +1 on insertion",
+       Insertion<InsertionEnv::Kind::kPeg, false>},
+      {"peg-insertion-shaped", "7-DoF arm peg-in-hole, shaped reward",
+       Insertion<InsertionEnv::Kind::kPeg, true>},
+      {"clip-insertion", "7-DoF arm clip insertion, +1 on insertion",
+       Insertion<InsertionEnv::Kind::kClip, false>},
+      {"clip-insertion-shaped", "7-DoF arm clip insertion, shaped reward",
+       Insertion<InsertionEnv::Kind::kClip, true>},
   };
   return kTasks;
 }

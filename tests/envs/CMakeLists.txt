@@ -3,3 +3,5 @@ apprentice_test(envs_tasks_test SOURCES tasks_test.cc rewards_test.cc DEPS appre
 apprentice_test(envs_sparse_test SOURCES sparse_reward_test.cc model_errors_test.cc
   DEPS apprentice_envs LABELS unit)
 apprentice_test(envs_batched_test SOURCES batched_env_test.cc DEPS apprentice_envs LABELS unit)
+apprentice_test(envs_insertion_test SOURCES insertion_test.cc DEPS apprentice_envs Eigen3::Eigen
+  LABELS unit)

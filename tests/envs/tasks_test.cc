@@ -44,6 +44,10 @@ constexpr Dims kDims[] = {
     {"cartpole-sparse2", 4, 1, 500, -1, 1},
     {"mountaincar-sparse1", 2, 1, 200, -1, 1},
     {"reacher-sparse1", 10, 2, 50, -1, 1},
+    {"peg-insertion", 26, 7, 250, -1, 1},
+    {"peg-insertion-shaped", 26, 7, 250, -1, 1},
+    {"clip-insertion", 26, 7, 250, -1, 1},
+    {"clip-insertion-shaped", 26, 7, 250, -1, 1},
 };
 
 TEST(TasksTest, EveryRegisteredTaskHasDocumentedDimensions) {
