@@ -10,6 +10,9 @@
 #include <map>
 #include <thread>
 
+#include <unistd.h>
+#include <cstdio>
+
 #include "core/common/error.h"
 #include "tests/replay/test_util.h"
 
@@ -326,6 +329,64 @@ TEST(TableTest, CheckpointStateRestoresIntoANewTable) {
   EXPECT_EQ(x.keys, y.keys);
   EXPECT_EQ(x.observations, y.observations);
   for (size_t i = 0; i < 32; ++i) EXPECT_NEAR(x.probabilities[i], y.probabilities[i], 1e-6);
+}
+
+}  // namespace
+}  // namespace apprentice::replay
+
+namespace apprentice::replay {
+namespace {
+
+size_t ResidentBytes() {
+  FILE* f = std::fopen("/proc/self/statm", "r");
+  long pages = 0, resident = 0;
+  if (f != nullptr) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<size_t>(resident) * static_cast<size_t>(sysconf(_SC_PAGESIZE));
+}
+
+// Hopper-sized steps (obs 11, act 3) in chunks of 50: resident memory of a full table per
+// stored transition against the raw payload (obs + action + reward + dense reward + flags =
+// 65 bytes). Target ≤ 1.3. Also reports the insert and sample rates of the table alone.
+TEST(TableMemoryTest, ResidentMemoryPerTransitionWithinTarget) {
+  const size_t capacity = 400'000;
+  auto chunk = testing::MakeChunk(11, 3, 50, 0, false);
+  const size_t before = ResidentBytes();
+  TableOptions o;
+  o.obs_dim = 11;
+  o.act_dim = 3;
+  o.capacity = capacity;
+  o.max_chunk_steps = 50;
+  o.max_batch_size = 256;
+  o.max_sequence_length = 11;
+  auto table = std::make_unique<Table>(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < capacity / 50; ++i) {
+    chunk.episode_id = i;
+    ASSERT_EQ(table->Insert(chunk.view(), std::chrono::milliseconds(10)).status, Status::kOk);
+  }
+  const double insert_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const size_t after = ResidentBytes();
+  const double raw = 11 * 4 + 3 * 4 + 4 + 4 + 1;
+  const double ratio = static_cast<double>(after - before) / capacity / raw;
+  SampleBatch batch;
+  SampleSpec spec;
+  spec.batch_size = 256;
+  spec.sequence_length = 11;
+  const auto t1 = std::chrono::steady_clock::now();
+  int batches = 0;
+  while (std::chrono::steady_clock::now() - t1 < std::chrono::milliseconds(300)) {
+    ASSERT_EQ(table->Sample(spec, &batch), Status::kOk);
+    ++batches;
+  }
+  const double sample_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  std::printf("memory ratio %.3f (%.1f bytes/transition, raw %.0f); %.2fM inserts/s; "
+              "%.0f batches/s of 256 x 11\n",
+              ratio, (after - before) / static_cast<double>(capacity), raw,
+              capacity / insert_s / 1e6, batches / sample_s);
+  EXPECT_LE(ratio, 1.3);
 }
 
 }  // namespace
