@@ -17,6 +17,8 @@ int Layout::Add(std::string name, int rows, int cols) {
       throw Error(ErrorCode::kInvalidArgument, fmt::format("layout: duplicate tensor '{}'", name));
     }
   }
+  text_ += fmt::format("{} {}x{}\n", name, rows, cols);
+  hash_ = Fnv1a64(text_);
   tensors_.push_back(TensorSpec{std::move(name), rows, cols, size_});
   size_ += tensors_.back().size();
   return static_cast<int>(tensors_.size()) - 1;
@@ -26,12 +28,6 @@ void Layout::Append(const Layout& other, std::string_view prefix) {
   for (const TensorSpec& t : other.tensors_) Add(std::string(prefix) + t.name, t.rows, t.cols);
 }
 
-std::string Layout::ToString() const {
-  std::string out;
-  for (const TensorSpec& t : tensors_) out += fmt::format("{} {}x{}\n", t.name, t.rows, t.cols);
-  return out;
-}
-
-uint64_t Layout::Hash() const { return Fnv1a64(ToString()); }
+Layout::Layout() : hash_(Fnv1a64("")) {}
 
 }  // namespace apprentice::nets

@@ -49,20 +49,26 @@ void Adam::Step(Parameters& p) {
   const auto bc1 = static_cast<float>(1.0 - std::pow(double{c.beta1}, t));
   const auto bc2_sqrt = static_cast<float>(std::sqrt(1.0 - std::pow(double{c.beta2}, t)));
   const float step_size = c.learning_rate / bc1;
-  // Named maps: Eigen expressions keep references to them, so they must outlive the statements.
-  VectorMap values = p.values();
-  const VectorMap grads = p.grads();
-  auto theta = values.array();
-  if (c.weight_decay != 0.0f) {
-    const auto g = grads.array() + c.weight_decay * theta;
-    m_.array() = c.beta1 * m_.array() + (1.0f - c.beta1) * g;
-    v_.array() = c.beta2 * v_.array() + (1.0f - c.beta2) * g.square();
-  } else {
-    const auto g = grads.array();
-    m_.array() = c.beta1 * m_.array() + (1.0f - c.beta1) * g;
-    v_.array() = c.beta2 * v_.array() + (1.0f - c.beta2) * g.square();
+  float* theta = p.value_data();
+  const float* grad = p.grad_data();
+  // Blocks of 1024 keep m, v, theta and g in L1 across the three statements: one pass over
+  // memory instead of three, with Eigen's vectorised sqrt.
+  constexpr Eigen::Index kBlock = 1024;
+  for (Eigen::Index start = 0; start < m_.size(); start += kBlock) {
+    const Eigen::Index n = std::min(kBlock, m_.size() - start);
+    Eigen::Map<Eigen::ArrayXf> th(theta + start, n);
+    const Eigen::Map<const Eigen::ArrayXf> g(grad + start, n);
+    auto m = m_.segment(start, n).array();
+    auto v = v_.segment(start, n).array();
+    if (c.weight_decay != 0.0f) {
+      m = c.beta1 * m + (1.0f - c.beta1) * (g + c.weight_decay * th);
+      v = c.beta2 * v + (1.0f - c.beta2) * (g + c.weight_decay * th).square();
+    } else {
+      m = c.beta1 * m + (1.0f - c.beta1) * g;
+      v = c.beta2 * v + (1.0f - c.beta2) * g.square();
+    }
+    th -= step_size * m / (v.sqrt() / bc2_sqrt + c.epsilon);
   }
-  theta -= step_size * m_.array() / (v_.array().sqrt() / bc2_sqrt + c.epsilon);
 }
 
 OptimiserState Adam::SaveState() const {
