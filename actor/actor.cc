@@ -1,0 +1,182 @@
+#include "actor/actor.h"
+
+#include <chrono>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "core/common/signals.h"
+#include "core/dds/sequence.h"
+
+namespace apprentice::actor {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+Actor::Actor(dds::Node& node, const Config& config, ActorIdentity identity)
+    : node_(node),
+      settings_(ReadActorSettings(config)),
+      identity_(identity),
+      envs_(settings_.task, settings_.task_config, settings_.num_envs, settings_.threads),
+      policy_(policy::ReadPolicyConfig(config, envs_.spec()), settings_.seed),
+      weights_(node, policy_, &rejects_),
+      control_(node, "actor", &rejects_),
+      chunk_writer_(node),
+      episode_writer_(node),
+      stats_writer_(node),
+      assembler_(settings_.num_envs, envs_.spec().obs_dim, envs_.spec().act_dim, settings_.chunk_length,
+                 policy_.kind() == policy::PolicyKind::kGaussian),
+      noise_(settings_.noise,
+             NoiseScaleForActor(settings_.noise_scale, settings_.noise_spread, identity.index, identity.count),
+             settings_.ou_theta, settings_.num_envs, envs_.spec().act_low, envs_.spec().act_high),
+      rng_(settings_.seed * 1000003ULL + static_cast<uint64_t>(identity.index)),
+      obs_before_(size_t(settings_.num_envs) * envs_.spec().obs_dim),
+      actions_(size_t(settings_.num_envs) * envs_.spec().act_dim),
+      log_probs_(policy_.kind() == policy::PolicyKind::kGaussian ? settings_.num_envs : 0),
+      first_(settings_.num_envs, true),
+      episode_dense_(settings_.num_envs, 0.0),
+      episode_sparse_(settings_.num_envs, 0.0),
+      episode_length_(settings_.num_envs, 0),
+      stats_ticker_(std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))) {
+  spdlog::info("actor {} of {}: task {} (obs {}, act {}), {} envs, chunks of {}, noise σ {:.3f}",
+               identity.index, identity.count, settings_.task, envs_.spec().obs_dim, envs_.spec().act_dim,
+               settings_.num_envs, settings_.chunk_length, noise_.sigma());
+}
+
+bool Actor::ShouldStop() {
+  for (auto c : control_.Poll()) {
+    if (c == runtime::Command::kStop) stop_ = true;
+    if (c == runtime::Command::kPause) paused_ = true;
+    if (c == runtime::Command::kResume) paused_ = false;
+  }
+  return stop_ || TerminationRequested();
+}
+
+void Actor::PublishChunk(int env) {
+  ChunkData& data = assembler_.Finish(env, weights_.version());
+  dds::TrajectoryChunk msg{};
+  FillChunkMessage(data, msg);
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::duration<double>(settings_.publish_timeout_s);
+  bool sent = false;
+  while (!sent) {
+    sent = chunk_writer_.Write(msg) == dds::WriteResult::kOk;
+    if (sent || Clock::now() >= deadline || TerminationRequested()) break;
+  }
+  counters_.publish_wait_s += std::chrono::duration<double>(Clock::now() - start).count();
+  if (sent) {
+    ++counters_.chunks_published;
+  } else {
+    ++counters_.chunks_dropped;
+    spdlog::warn("dropped a chunk of env {} after {:.1f} s of flow control", env, settings_.publish_timeout_s);
+  }
+  assembler_.Restart(env);
+}
+
+void Actor::PublishAllPartial() {
+  for (int e = 0; e < envs_.size(); ++e)
+    if (!assembler_.Empty(e)) PublishChunk(e);
+}
+
+void Actor::PublishEpisode(int env, const envs::StepResult& last) {
+  dds::EpisodeResult r{};
+  r.policy_version = weights_.version();
+  r.actor_env_steps = counters_.env_steps;
+  r.dense_return = episode_dense_[env];
+  r.sparse_return = episode_sparse_[env];
+  r.length = static_cast<uint32_t>(episode_length_[env]);
+  r.terminated = last.terminated;
+  r.success = last.success;
+  r.evaluation = false;
+  episode_writer_.Write(r);
+  stats_dense_sum_ += episode_dense_[env];
+  stats_sparse_sum_ += episode_sparse_[env];
+  ++stats_episodes_;
+  ++counters_.episodes;
+}
+
+void Actor::PublishStats(bool final) {
+  dds::ActorStats s{};
+  s.evaluation = false;
+  s.num_envs = static_cast<uint32_t>(envs_.size());
+  s.env_steps = counters_.env_steps;
+  s.env_steps_per_s = final ? 0.0 : step_rate_.Rate(counters_.env_steps);
+  s.episodes = counters_.episodes;
+  s.mean_dense_return = stats_episodes_ ? stats_dense_sum_ / stats_episodes_ : 0.0;
+  s.mean_sparse_return = stats_episodes_ ? stats_sparse_sum_ / stats_episodes_ : 0.0;
+  s.policy_version = weights_.version();
+  s.weight_version_lag = weights_.newest_seen() - std::min(weights_.newest_seen(), weights_.version());
+  s.chunks_published = counters_.chunks_published;
+  s.chunks_dropped = counters_.chunks_dropped;
+  s.publish_wait_s = counters_.publish_wait_s;
+  std::vector<dds::NamedValue> extra(2);
+  dds::SetString(extra[0].name, "noise_sigma");
+  extra[0].value = noise_.sigma();
+  dds::SetString(extra[1].name, "rejected_samples");
+  extra[1].value = static_cast<double>(rejects_.Total());
+  dds::Borrow(s.extra, extra);
+  stats_writer_.Write(s);
+  stats_dense_sum_ = stats_sparse_sum_ = 0;
+  stats_episodes_ = 0;
+}
+
+void Actor::Run(uint64_t max_env_steps) {
+  const auto& spec = envs_.spec();
+  const int k = envs_.size(), n = spec.obs_dim, m = spec.act_dim;
+  envs_.Reset(settings_.seed * 1000003ULL + static_cast<uint64_t>(identity_.index));
+  while (!ShouldStop()) {
+    if (max_env_steps > 0 && counters_.env_steps >= max_env_steps) break;
+    if (paused_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    if (weights_.Poll()) {
+      // Chunks carry one behaviour version: close the ones the old weights produced first.
+      PublishAllPartial();
+      if (weights_.Apply()) spdlog::debug("acting with policy v{}", weights_.version());
+    }
+    const auto obs = envs_.observations();
+    std::copy(obs.begin(), obs.end(), obs_before_.begin());
+    if (weights_.version() == 0 && settings_.initial == InitialBehaviour::kRandom) {
+      RandomActions(actions_, spec.act_low, spec.act_high, rng_);
+      if (!log_probs_.empty()) std::fill(log_probs_.begin(), log_probs_.end(), 0.0f);
+    } else {
+      policy_.Act(obs_before_, k, /*deterministic=*/false, rng_, actions_, log_probs_);
+      if (policy_.kind() == policy::PolicyKind::kDeterministic) noise_.Apply(actions_, rng_);
+    }
+    envs_.Step(actions_);
+    counters_.env_steps += static_cast<uint64_t>(k);
+    const auto results = envs_.results();
+    const auto next = envs_.observations();
+    const auto finals = envs_.final_observations();
+    for (int e = 0; e < k; ++e) {
+      const auto& r = results[e];
+      const bool ended = r.terminated || r.truncated;
+      const auto next_obs = ended ? finals.subspan(size_t(e) * n, n) : next.subspan(size_t(e) * n, n);
+      assembler_.Record(e, std::span<const float>(obs_before_).subspan(size_t(e) * n, n),
+                        std::span<const float>(actions_).subspan(size_t(e) * m, m),
+                        log_probs_.empty() ? 0.0f : log_probs_[e], r, first_[e], next_obs);
+      episode_dense_[e] += r.dense_reward;
+      episode_sparse_[e] += r.reward;
+      ++episode_length_[e];
+      first_[e] = ended;
+      if (ended) {
+        PublishEpisode(e, r);
+        episode_dense_[e] = episode_sparse_[e] = 0.0;
+        episode_length_[e] = 0;
+        noise_.ResetEnv(e);
+      }
+      if (assembler_.Full(e)) PublishChunk(e);
+    }
+    if (stats_ticker_.Due()) PublishStats(false);
+  }
+  PublishAllPartial();
+  PublishStats(true);
+  chunk_writer_.WaitForAcks(std::chrono::seconds(2));
+  spdlog::info("actor stopping: {} env steps, {} episodes, {} chunks ({} dropped)", counters_.env_steps,
+               counters_.episodes, counters_.chunks_published, counters_.chunks_dropped);
+}
+
+}  // namespace apprentice::actor

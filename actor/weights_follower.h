@@ -1,0 +1,42 @@
+// Follows the policy weights topic in two phases, so a caller can finish work done with the old
+// weights first: Poll() (never blocks) stages the newest valid weights whose version is newer
+// than the one acting; Apply() loads them. Weights of another layout, or malformed ones, are
+// counted and ignored (the old weights keep acting).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/dds/node.h"
+#include "core/dds/reader.h"
+#include "core/dds/validation.h"
+#include "core/policy/acting_policy.h"
+
+namespace apprentice::actor {
+
+class WeightsFollower {
+ public:
+  WeightsFollower(dds::Node& node, policy::ActingPolicy& policy, dds::RejectCounters* rejects);
+  // True when newer weights are staged (by this or an earlier call).
+  bool Poll();
+  // Loads the staged weights; true if it did (false when none, or they do not fit).
+  bool Apply();
+  uint64_t version() const { return version_; }          // 0: none loaded yet
+  uint64_t newest_seen() const { return newest_seen_; }
+  uint64_t loads() const { return loads_; }
+  uint64_t rejected() const { return rejected_; }
+
+ private:
+  dds::Reader<dds::PolicyWeights> reader_;
+  dds::Validator<dds::PolicyWeights> validator_;
+  policy::ActingPolicy& policy_;
+  dds::RejectCounters* rejects_;
+  std::string pending_layout_;
+  uint64_t pending_hash_ = 0, pending_version_ = 0;
+  std::vector<float> pending_values_;
+  nets::NormaliserState pending_stats_;
+  uint64_t version_ = 0, newest_seen_ = 0, loads_ = 0, rejected_ = 0, rejected_logged_ = 0;
+};
+
+}  // namespace apprentice::actor
