@@ -40,6 +40,9 @@ apprentice_library(apprentice_envs
     mountain_car.cc
     sparse_reward.cc
     insertion.cc
+    ant.cc
+    humanoid.cc
+    pusher.cc
     registry.cc
     batched_env.cc
     ${APPRENTICE_ENV_EMBEDDED}

@@ -4,13 +4,16 @@
 #include <utility>
 
 #include "core/common/error.h"
+#include "core/envs/ant.h"
 #include "core/envs/cart_pole.h"
 #include "core/envs/half_cheetah.h"
 #include "core/envs/hopper.h"
+#include "core/envs/humanoid.h"
 #include "core/envs/insertion.h"
 #include "core/envs/inverted_double_pendulum.h"
 #include "core/envs/inverted_pendulum.h"
 #include "core/envs/mountain_car.h"
+#include "core/envs/pusher.h"
 #include "core/envs/reacher.h"
 #include "core/envs/sparse_reward.h"
 #include "core/envs/swimmer.h"
@@ -71,6 +74,12 @@ std::unique_ptr<Env> DoublePendulumSparse4(const Config& config) {
                                            "inverted-double-pendulum-sparse4");
 }
 
+std::unique_ptr<Env> HumanoidSparse3(const Config& config) {
+  Probe x = [](const Env& env) { return static_cast<const Humanoid&>(env).torso_x(); };
+  return std::make_unique<ProgressSparse>(std::make_unique<Humanoid>(config), x,
+                                          config.Get<double>("sparse_k", 1.0), "humanoid-sparse3");
+}
+
 template <InsertionEnv::Kind kind, bool shaped>
 std::unique_ptr<Env> Insertion(const Config& config) {
   return std::make_unique<InsertionEnv>(kind, shaped, config);
@@ -89,6 +98,11 @@ std::span<const TaskEntry> Tasks() {
       {"inverted-double-pendulum", "Gymnasium v5 InvertedDoublePendulum, obs 9, act 1",
        Make<InvertedDoublePendulum>},
       {"reacher", "Gymnasium v5 Reacher, obs 10, act 2", Make<Reacher>},
+      {"ant", "Gymnasium v5 Ant, obs 105, act 8", Make<Ant>},
+      {"humanoid", "Gymnasium v5 Humanoid, obs 348, act 17", Make<Humanoid>},
+      {"humanoid-standup", "Gymnasium v5 HumanoidStandup, obs 348, act 17",
+       [](const Config& c) -> std::unique_ptr<Env> { return std::make_unique<Humanoid>(c, true); }},
+      {"pusher", "Gymnasium v5 Pusher, obs 23, act 7", Make<Pusher>},
       {"cartpole", "CartPole, 2 discrete actions binned from [-1, 1]", Make<CartPole>},
       {"cartpole-continuous", "CartPole, force = 10·a",
        [](const Config& c) -> std::unique_ptr<Env> { return std::make_unique<CartPole>(c, true); }},
@@ -103,6 +117,7 @@ std::span<const TaskEntry> Tasks() {
        [](const Config& c) { return Progress<Walker2d>(c, 1.0, "walker2d-sparse3"); }},
       {"halfcheetah-sparse3", "TYPE3: +1 per k=15 of torso x (sparse_k)",
        [](const Config& c) { return Progress<HalfCheetah>(c, 15.0, "halfcheetah-sparse3"); }},
+      {"humanoid-sparse3", "TYPE3: +1 per k=1 of torso x (sparse_k)", HumanoidSparse3},
       {"inverted-double-pendulum-sparse4", "TYPE4: +1 while cos θ1 > 0.89 (sparse_threshold)",
        DoublePendulumSparse4},
       {"cartpole-sparse2", "TYPE2: +1 once up for 200 steps (sparse_steps)", CartPoleSparse2},

@@ -5,12 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include "core/envs/ant.h"
 #include "core/envs/cart_pole.h"
 #include "core/envs/half_cheetah.h"
 #include "core/envs/hopper.h"
+#include "core/envs/humanoid.h"
 #include "core/envs/inverted_double_pendulum.h"
 #include "core/envs/inverted_pendulum.h"
 #include "core/envs/mountain_car.h"
+#include "core/envs/pusher.h"
 #include "core/envs/reacher.h"
 #include "core/envs/walker2d.h"
 #include "tests/envs/env_test_util.h"
@@ -282,6 +285,97 @@ TEST(MountainCarTest, ContinuousRewardPaysTheGoalBonus) {
   const StepResult r = env.Step(std::vector<float>{1.0f}, obs);
   EXPECT_TRUE(r.terminated);
   EXPECT_NEAR(r.reward, 100.0 - 0.1, 1e-9);
+}
+
+// Free-floating models: qpos0 with the root moved to height z, at rest.
+std::vector<double> RootAt(const MujocoEnv& env, double z) {
+  std::vector<double> q(env.model()->qpos0, env.model()->qpos0 + env.model()->nq);
+  q[2] = z;
+  return q;
+}
+
+TEST(AntTest, HealthyBandAndGlideReward) {
+  Ant env(Config(), FrozenModel("ant"));
+  const std::vector<double> rest(env.model()->nv, 0.0);
+  const std::vector<float> zero(8, 0.0f);
+  Place(env, RootAt(env, 0.75), rest);
+  StepResult r = StepWith(env, zero);
+  EXPECT_FALSE(r.terminated);
+  EXPECT_NEAR(r.reward, 1.0, 1e-9);  // healthy, still, no contacts
+  // qpos0 violates the ankle limits, so the legs move a little: probe just beyond the band.
+  Place(env, RootAt(env, 1.02), rest);
+  EXPECT_TRUE(StepWith(env, zero).terminated);
+  Place(env, RootAt(env, 0.98), rest);
+  EXPECT_FALSE(StepWith(env, zero).terminated);
+  Place(env, RootAt(env, 0.18), rest);
+  EXPECT_TRUE(StepWith(env, zero).terminated);
+  std::vector<double> glide = rest;
+  glide[0] = 1.5;
+  Place(env, RootAt(env, 0.75), glide);
+  EXPECT_NEAR(StepWith(env, zero).reward, 1.5 + 1.0, 1e-9);
+}
+
+TEST(AntTest, ContactForcesAreClippedIntoTheObservation) {
+  Ant env;
+  std::vector<float> obs(105);
+  env.Reset(0, obs);
+  const std::vector<float> zero(8, 0.0f);
+  bool touched = false;
+  for (int t = 0; t < 40; ++t) {  // it drops onto its legs
+    env.Step(zero, obs);
+    for (int i = 27; i < 105; ++i) {
+      ASSERT_LE(std::abs(obs[i]), 1.0f);
+      touched = touched || obs[i] != 0.0f;
+    }
+  }
+  EXPECT_TRUE(touched);
+}
+
+TEST(HumanoidTest, HealthyBandAndCentreOfMassVelocity) {
+  Humanoid env(Config(), FrozenModel("humanoid"), /*standup=*/false);
+  const std::vector<double> rest(env.model()->nv, 0.0);
+  const std::vector<float> zero(17, 0.0f);
+  Place(env, RootAt(env, 1.4), rest);
+  EXPECT_NEAR(StepWith(env, zero).reward, 5.0, 0.05);  // the knees start outside their limits
+  Place(env, RootAt(env, 0.98), rest);
+  EXPECT_TRUE(StepWith(env, zero).terminated);
+  Place(env, RootAt(env, 1.02), rest);
+  EXPECT_FALSE(StepWith(env, zero).terminated);
+  Place(env, RootAt(env, 2.02), rest);
+  EXPECT_TRUE(StepWith(env, zero).terminated);
+  std::vector<double> glide = rest;
+  glide[0] = 0.8;  // the whole body translates: the centre of mass moves at 0.8 m/s
+  Place(env, RootAt(env, 1.4), glide);
+  EXPECT_NEAR(StepWith(env, zero).reward, 1.25 * 0.8 + 5.0, 0.05);
+}
+
+TEST(HumanoidStandupTest, StartsLyingAndPaysHeightNeverTerminating) {
+  Humanoid env(Config(), /*standup=*/true);
+  std::vector<float> obs(348);
+  env.Reset(0, obs);
+  EXPECT_NEAR(obs[0], 0.105, 0.02);  // torso z
+  Humanoid frozen(Config(), FrozenModel("humanoid"), /*standup=*/true);
+  Place(frozen, RootAt(frozen, 0.3), std::vector<double>(frozen.model()->nv, 0.0));
+  const StepResult r = StepWith(frozen, std::vector<float>(17, 0.0f));
+  EXPECT_NEAR(r.reward, 0.3 / 0.003 + 1.0, 0.01);
+  EXPECT_FALSE(r.terminated);
+}
+
+TEST(PusherTest, RewardCombinesNearDistanceAndControl) {
+  Pusher env(Config(), FrozenModel("pusher"));
+  std::vector<double> qpos(env.model()->qpos0, env.model()->qpos0 + env.model()->nq);
+  qpos[7] = 0.1;   // obj_slidey
+  qpos[8] = -0.2;  // obj_slidex
+  Place(env, qpos, std::vector<double>(env.model()->nv, 0.0));
+  std::vector<float> obs(23);
+  const StepResult r = env.Step(std::vector<float>{0.5f, 0, 0, 0, 0, 0, 0}, obs);
+  // Object body at (0.25, 0.05, −0.275), goal at (0.45, −0.05, −0.323).
+  const double to_goal = std::sqrt(0.2 * 0.2 + 0.1 * 0.1 + 0.048 * 0.048);
+  const double to_tip = std::sqrt(std::pow(obs[17] - obs[14], 2) + std::pow(obs[18] - obs[15], 2) +
+                                  std::pow(obs[19] - obs[16], 2));
+  EXPECT_NEAR(obs[17], 0.25, 1e-6);
+  EXPECT_NEAR(obs[20], 0.45, 1e-6);
+  EXPECT_NEAR(r.reward, -0.5 * to_tip - to_goal - 0.1 * 0.25, 1e-3);
 }
 
 }  // namespace
