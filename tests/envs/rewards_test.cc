@@ -1,4 +1,5 @@
 // Rewards against hand-computed values for known states, and termination thresholds.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -287,10 +288,18 @@ TEST(MountainCarTest, ContinuousRewardPaysTheGoalBonus) {
   EXPECT_NEAR(r.reward, 100.0 - 0.1, 1e-9);
 }
 
-// Free-floating models: qpos0 with the root moved to height z, at rest.
+// Free-floating models: qpos0 with the root moved to height z and every limited hinge moved
+// inside its range (qpos0 = 0 lies outside the Ant's ankle and the Humanoid's knee ranges).
 std::vector<double> RootAt(const MujocoEnv& env, double z) {
-  std::vector<double> q(env.model()->qpos0, env.model()->qpos0 + env.model()->nq);
+  const mjModel* m = env.model();
+  std::vector<double> q(m->qpos0, m->qpos0 + m->nq);
   q[2] = z;
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_type[j] != mjJNT_HINGE || !m->jnt_limited[j]) continue;
+    const double lo = m->jnt_range[2 * j];
+    const double hi = m->jnt_range[2 * j + 1];
+    q[m->jnt_qposadr[j]] = std::clamp(0.0, lo + 0.05, hi - 0.05);
+  }
   return q;
 }
 
@@ -302,12 +311,11 @@ TEST(AntTest, HealthyBandAndGlideReward) {
   StepResult r = StepWith(env, zero);
   EXPECT_FALSE(r.terminated);
   EXPECT_NEAR(r.reward, 1.0, 1e-9);  // healthy, still, no contacts
-  // qpos0 violates the ankle limits, so the legs move a little: probe just beyond the band.
-  Place(env, RootAt(env, 1.02), rest);
+  Place(env, RootAt(env, 1.0 + 1e-6), rest);
   EXPECT_TRUE(StepWith(env, zero).terminated);
-  Place(env, RootAt(env, 0.98), rest);
+  Place(env, RootAt(env, 1.0 - 1e-6), rest);
   EXPECT_FALSE(StepWith(env, zero).terminated);
-  Place(env, RootAt(env, 0.18), rest);
+  Place(env, RootAt(env, 0.2 - 1e-6), rest);
   EXPECT_TRUE(StepWith(env, zero).terminated);
   std::vector<double> glide = rest;
   glide[0] = 1.5;
@@ -336,17 +344,17 @@ TEST(HumanoidTest, HealthyBandAndCentreOfMassVelocity) {
   const std::vector<double> rest(env.model()->nv, 0.0);
   const std::vector<float> zero(17, 0.0f);
   Place(env, RootAt(env, 1.4), rest);
-  EXPECT_NEAR(StepWith(env, zero).reward, 5.0, 0.05);  // the knees start outside their limits
-  Place(env, RootAt(env, 0.98), rest);
+  EXPECT_NEAR(StepWith(env, zero).reward, 5.0, 1e-3);
+  Place(env, RootAt(env, 0.999), rest);
   EXPECT_TRUE(StepWith(env, zero).terminated);
-  Place(env, RootAt(env, 1.02), rest);
+  Place(env, RootAt(env, 1.001), rest);
   EXPECT_FALSE(StepWith(env, zero).terminated);
-  Place(env, RootAt(env, 2.02), rest);
+  Place(env, RootAt(env, 2.001), rest);
   EXPECT_TRUE(StepWith(env, zero).terminated);
   std::vector<double> glide = rest;
   glide[0] = 0.8;  // the whole body translates: the centre of mass moves at 0.8 m/s
   Place(env, RootAt(env, 1.4), glide);
-  EXPECT_NEAR(StepWith(env, zero).reward, 1.25 * 0.8 + 5.0, 0.05);
+  EXPECT_NEAR(StepWith(env, zero).reward, 1.25 * 0.8 + 5.0, 1e-3);
 }
 
 TEST(HumanoidStandupTest, StartsLyingAndPaysHeightNeverTerminating) {
