@@ -10,9 +10,9 @@ QCritic::QCritic(const CriticSpec& spec, uint64_t seed)
     : obs_dim_(spec.obs_dim), act_dim_(spec.act_dim) {
   if (spec.act_dim <= 0) throw Error(ErrorCode::kInvalidArgument, "q critic: act_dim must be > 0");
   Layout layout;
-  mlp_ = Mlp(MlpSpec{spec.obs_dim + spec.act_dim, spec.hidden, 1, spec.activation,
-                     Activation::kIdentity},
-             "q.", layout);
+  mlp_ = Mlp(
+      MlpSpec{spec.obs_dim + spec.act_dim, spec.hidden, 1, spec.activation, Activation::kIdentity},
+      "q.", layout);
   params_ = Parameters(std::move(layout));
   std::mt19937_64 rng(seed);
   mlp_.Init(params_, rng, spec.output_init_scale);
@@ -33,8 +33,8 @@ ConstRowVectorMap QCritic::Forward(const MatrixRef& obs, const MatrixRef& act) {
 
 const Matrix& QCritic::Backward(const RowVectorRef& dq, GradMode mode) {
   // A row vector is a contiguous 1 x B matrix: view it as one (no copy).
-  const Matrix& dx = mlp_.Backward(params_, ConstMatrixMap(dq.data(), 1, dq.cols()), mode,
-                                   params_.grad_data());
+  const Matrix& dx =
+      mlp_.Backward(params_, ConstMatrixMap(dq.data(), 1, dq.cols()), mode, params_.grad_data());
   if (mode == GradMode::kParams) return empty_;
   d_action_ = dx.bottomRows(act_dim_);
   return d_action_;

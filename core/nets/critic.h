@@ -55,7 +55,7 @@ class ValueFunction {
   ValueFunction(const CriticSpec& spec, uint64_t seed);
 
   ConstRowVectorMap Forward(const MatrixRef& obs);  // V (1 x B), valid until the next Forward
-  void Backward(const RowVectorRef& dv);        // dL/dV (1 x B); parameter gradients accumulate
+  void Backward(const RowVectorRef& dv);            // dL/dV (1 x B); parameter gradients accumulate
 
   Parameters& parameters() { return params_; }
   const Parameters& parameters() const { return params_; }

@@ -10,9 +10,9 @@ namespace {
 Vector Bound(const std::vector<float>& v, int dim, float fallback, const char* what) {
   if (v.empty()) return Vector::Constant(dim, fallback);
   if (static_cast<int>(v.size()) != dim) {
-    throw Error(ErrorCode::kInvalidArgument,
-                fmt::format("deterministic policy: {} has {} values, act_dim is {}", what,
-                            v.size(), dim));
+    throw Error(
+        ErrorCode::kInvalidArgument,
+        fmt::format("deterministic policy: {} has {} values, act_dim is {}", what, v.size(), dim));
   }
   return ConstVectorMap(v.data(), dim);
 }

@@ -1,8 +1,8 @@
 #include "core/nets/gaussian_policy.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "core/common/error.h"
 
@@ -84,8 +84,7 @@ void GaussianPolicy::Backward(const MatrixRef& actions, const RowVectorRef& d_lo
   d_mean_.resize(mean_.rows(), batch);
   d_log_std_.resize(mean_.rows(), batch);
   d_mean_ = (actions - mean_).cwiseProduct(inv_var_);
-  d_log_std_ = (d_mean_.array() * (actions - mean_).array() - 1.0f).rowwise() *
-                   d_logp.array() +
+  d_log_std_ = (d_mean_.array() * (actions - mean_).array() - 1.0f).rowwise() * d_logp.array() +
                d_entropy.replicate(mean_.rows(), 1).array();
   d_mean_.array().rowwise() *= d_logp.array();
   BackwardInto(d_mean_, d_log_std_, params_.grad_data());
@@ -108,9 +107,9 @@ void GaussianPolicy::BackwardInto(const MatrixRef& d_mean, const MatrixRef& d_lo
   dy_.resize(2 * a, d_mean.cols());
   dy_.topRows(a) = d_mean;
   // The clamp passes no gradient outside [min, max].
-  dy_.bottomRows(a) = (y.bottomRows(a).array() > spec_.min_log_std &&
-                       y.bottomRows(a).array() < spec_.max_log_std)
-                          .select(d_log_std, 0.0f);
+  dy_.bottomRows(a) =
+      (y.bottomRows(a).array() > spec_.min_log_std && y.bottomRows(a).array() < spec_.max_log_std)
+          .select(d_log_std, 0.0f);
   mlp_.Backward(params_, dy_, GradMode::kParams, grads);
 }
 
@@ -134,9 +133,9 @@ void GaussianPolicy::FisherVectorProduct(const Eigen::Ref<const Vector>& v, floa
     d_log_std_ = (2.0f / static_cast<float>(batch)) * vls.replicate(1, batch);
   } else {
     const Matrix& y = mlp_.output();
-    d_log_std_ = (y.bottomRows(a).array() > spec_.min_log_std &&
-                  y.bottomRows(a).array() < spec_.max_log_std)
-                     .select((2.0f / static_cast<float>(batch)) * jv.bottomRows(a), 0.0f);
+    d_log_std_ =
+        (y.bottomRows(a).array() > spec_.min_log_std && y.bottomRows(a).array() < spec_.max_log_std)
+            .select((2.0f / static_cast<float>(batch)) * jv.bottomRows(a), 0.0f);
   }
   fvp_grads_.setZero(params_.size());
   BackwardInto(d_mean_, d_log_std_, fvp_grads_.data());

@@ -36,7 +36,9 @@ class Layout {
   const std::string& ToString() const { return text_; }
   uint64_t Hash() const { return hash_; }  // Fnv1a64(ToString())
 
-  bool operator==(const Layout& other) const { return hash_ == other.hash_ && text_ == other.text_; }
+  bool operator==(const Layout& other) const {
+    return hash_ == other.hash_ && text_ == other.text_;
+  }
 
  private:
   std::vector<TensorSpec> tensors_;

@@ -53,8 +53,7 @@ double WeightedMseLoss(const RowVectorRef& pred, const RowVectorRef& target,
   const auto n = static_cast<float>(pred.cols());
   d_pred.resize(pred.cols());
   d_pred = pred - target;
-  const double loss =
-      (d_pred.array().square() * weights.array()).cast<double>().sum() * scale / n;
+  const double loss = (d_pred.array().square() * weights.array()).cast<double>().sum() * scale / n;
   d_pred.array() *= weights.array() * (2.0f * scale / n);
   return loss;
 }

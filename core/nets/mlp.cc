@@ -1,9 +1,9 @@
 #include "core/nets/mlp.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "core/common/error.h"
 
@@ -12,8 +12,8 @@ namespace apprentice::nets {
 Mlp::Mlp(const MlpSpec& spec, std::string_view prefix, Layout& layout) : spec_(spec) {
   if (spec.input <= 0 || spec.output <= 0) {
     throw Error(ErrorCode::kInvalidArgument,
-                fmt::format("mlp '{}': input {} and output {} must be positive", prefix,
-                            spec.input, spec.output));
+                fmt::format("mlp '{}': input {} and output {} must be positive", prefix, spec.input,
+                            spec.output));
   }
   std::vector<int> widths{spec.input};
   widths.insert(widths.end(), spec.hidden.begin(), spec.hidden.end());
@@ -26,8 +26,7 @@ Mlp::Mlp(const MlpSpec& spec, std::string_view prefix, Layout& layout) : spec_(s
     layer.bias = layout.Add(fmt::format("{}l{}.b", prefix, l), layer.out, 1);
     layer.weight_offset = layout.tensor(layer.weight).offset;
     layer.bias_offset = layout.tensor(layer.bias).offset;
-    layer.activation =
-        l + 2 == widths.size() ? spec.output_activation : spec.hidden_activation;
+    layer.activation = l + 2 == widths.size() ? spec.output_activation : spec.hidden_activation;
     layers_.push_back(layer);
   }
   acts_.resize(layers_.size() + 1);
@@ -79,8 +78,7 @@ const Matrix& Mlp::Forward(const Parameters& p) {
   return acts_.back();
 }
 
-const Matrix& Mlp::Backward(const Parameters& p, const MatrixRef& dy, GradMode mode,
-                            float* grads) {
+const Matrix& Mlp::Backward(const Parameters& p, const MatrixRef& dy, GradMode mode, float* grads) {
   const Eigen::Index batch = acts_[0].cols();
   if (dy.rows() != spec_.output || dy.cols() != batch) {
     throw Error(ErrorCode::kInvalidArgument,

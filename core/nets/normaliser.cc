@@ -35,15 +35,14 @@ void RunningNormaliser::Merge(const RunningNormaliser& other) {
 }
 
 void RunningNormaliser::Merge(const NormaliserState& other) {
-  if (static_cast<int>(other.mean.size()) != dim() ||
-      static_cast<int>(other.var.size()) != dim() || other.count < 0) {
+  if (static_cast<int>(other.mean.size()) != dim() || static_cast<int>(other.var.size()) != dim() ||
+      other.count < 0) {
     throw Error(ErrorCode::kLayoutMismatch,
                 fmt::format("normaliser: cannot merge statistics of {} means, {} variances and "
                             "count {} into dim {}",
                             other.mean.size(), other.var.size(), other.count, dim()));
   }
-  const Eigen::VectorXd mean =
-      Eigen::Map<const Vector>(other.mean.data(), dim()).cast<double>();
+  const Eigen::VectorXd mean = Eigen::Map<const Vector>(other.mean.data(), dim()).cast<double>();
   const Eigen::VectorXd m2 =
       Eigen::Map<const Vector>(other.var.data(), dim()).cast<double>() * other.count;
   Combine(mean, m2, other.count);
@@ -76,8 +75,9 @@ void RunningNormaliser::Normalise(const MatrixRef& in, Matrix& out) const {
                 fmt::format("normaliser: input has {} rows, dim is {}", in.rows(), dim()));
   }
   out.resize(in.rows(), in.cols());
-  out = ((in.colwise() - shift_).array().colwise() * inv_std_.array()).cwiseMax(-clip_).cwiseMin(
-      clip_);
+  out = ((in.colwise() - shift_).array().colwise() * inv_std_.array())
+            .cwiseMax(-clip_)
+            .cwiseMin(clip_);
 }
 
 NormaliserState RunningNormaliser::state() const {

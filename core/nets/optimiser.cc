@@ -1,8 +1,8 @@
 #include "core/nets/optimiser.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "core/common/error.h"
 #include "core/nets/serialisation.h"
@@ -27,8 +27,8 @@ void CheckState(const OptimiserState& s, const char* kind, const Layout& layout,
               "optimiser state");
   if (s.values.size() != expected_values || s.step < 0) {
     throw Error(ErrorCode::kLayoutMismatch,
-                fmt::format("optimiser state '{}': {} values and step {}, expected {} values",
-                            kind, s.values.size(), s.step, expected_values));
+                fmt::format("optimiser state '{}': {} values and step {}, expected {} values", kind,
+                            s.values.size(), s.step, expected_values));
   }
 }
 
@@ -136,8 +136,8 @@ double AddL2Regularisation(Parameters& p, float lambda) {
 
 void PolyakUpdate(const Parameters& online, Parameters& target, float tau) {
   if (online.layout().Hash() != target.layout().Hash()) {
-    CheckLayout(target.layout(), online.layout().ToString(), online.layout().Hash(),
-                online.size(), "polyak update");
+    CheckLayout(target.layout(), online.layout().ToString(), online.layout().Hash(), online.size(),
+                "polyak update");
   }
   target.values() = tau * online.values() + (1.0f - tau) * target.values();
 }

@@ -16,8 +16,8 @@
 namespace apprentice::nets {
 
 struct OptimiserState {
-  std::string kind;          // "adam" or "sgd"
-  std::string layout;        // layout text of the parameters it optimises
+  std::string kind;    // "adam" or "sgd"
+  std::string layout;  // layout text of the parameters it optimises
   uint64_t layout_hash = 0;
   int64_t step = 0;
   std::vector<float> values;  // adam: m then v; sgd: velocity (empty without momentum)

@@ -9,8 +9,7 @@ namespace apprentice::nets {
 void CheckLayout(const Layout& expected, std::string_view layout, uint64_t layout_hash,
                  std::size_t size, std::string_view what) {
   const std::string text = expected.ToString();
-  const bool ok = layout_hash == expected.Hash() &&
-                  static_cast<int64_t>(size) == expected.size() &&
+  const bool ok = layout_hash == expected.Hash() && static_cast<int64_t>(size) == expected.size() &&
                   (layout.empty() || layout == text);
   if (ok) return;
   throw Error(ErrorCode::kLayoutMismatch,

@@ -54,16 +54,19 @@ ddpg, ppo = m["ddpg_updates_per_s"], m["ppo_updates_per_s"]
 t_ddpg, t_ddpg_cleanrl = m["torch_ddpg_frozen_critic_updates_per_s"], m["torch_ddpg_updates_per_s"]
 t_ppo = m["torch_ppo_updates_per_s"]
 fraction = m["ddpg_gflops"] / m["sgemm_gflops"]
-print(f"sgemm peak (1024^3, 1 thread):      {m['sgemm_gflops']:.1f} GFLOP/s")
-print(f"apprentice DDPG update:             {ddpg:.1f} /s  ({m['ddpg_mflop_per_update']:.1f} "
-      f"MFLOP of GEMMs, {m['ddpg_gflops']:.1f} GFLOP/s = {fraction:.2f} of sgemm peak)")
-print(f"torch {m['torch_version']} DDPG, same work:        {t_ddpg:.1f} /s  "
-      f"(ratio {ddpg / t_ddpg:.2f})")
-print(f"torch DDPG, CleanRL style:          {t_ddpg_cleanrl:.1f} /s  "
-      f"(ratio {ddpg / t_ddpg_cleanrl:.2f}; also computes the critic's weight gradients in the "
-      f"actor step)")
-print(f"apprentice PPO minibatch update:    {ppo:.1f} /s")
-print(f"torch PPO minibatch update:         {t_ppo:.1f} /s  (ratio {ppo / t_ppo:.2f})")
+rows = [
+    ("sgemm peak, 1024^3 single thread", f"{m['sgemm_gflops']:.1f} GFLOP/s"),
+    ("apprentice DDPG update", f"{ddpg:.1f} /s ({m['ddpg_mflop_per_update']:.1f} MFLOP of GEMMs "
+     f"each: {m['ddpg_gflops']:.1f} GFLOP/s, {fraction:.2f} of the sgemm peak)"),
+    (f"torch {m['torch_version']} DDPG, same work", f"{t_ddpg:.1f} /s (ratio {ddpg / t_ddpg:.2f})"),
+    (f"torch {m['torch_version']} DDPG, CleanRL style",
+     f"{t_ddpg_cleanrl:.1f} /s (ratio {ddpg / t_ddpg_cleanrl:.2f}; its actor step also computes "
+     f"the critic's weight gradients)"),
+    ("apprentice PPO minibatch update", f"{ppo:.1f} /s"),
+    (f"torch {m['torch_version']} PPO minibatch update", f"{t_ppo:.1f} /s (ratio {ppo / t_ppo:.2f})"),
+]
+for label, value in rows:
+    print(f"{label + ':':<42} {value}")
 print(f"RESULT nets ddpg_updates_per_s={ddpg:.1f} ddpg_ratio_vs_torch={ddpg / t_ddpg:.2f} "
       f"ppo_ratio_vs_torch={ppo / t_ppo:.2f} gflops_fraction_of_sgemm={fraction:.2f}")
 PY

@@ -3,11 +3,11 @@
 // catches malloc calls from apprentice_nets' objects (including the Eigen code inlined there);
 // operator new is replaced to catch the rest. OpenBLAS's own buffers are outside both (it
 // allocates them once).
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
-
-#include <gtest/gtest.h>
 
 #include "core/nets/critic.h"
 #include "core/nets/deterministic_policy.h"

@@ -1,13 +1,12 @@
 #include "tests/nets/gradient_check.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 namespace apprentice::nets::testing {
 
-Eigen::VectorXd NumericGradient(const std::function<double()>& loss, float* x, int64_t n,
-                                float h) {
+Eigen::VectorXd NumericGradient(const std::function<double()>& loss, float* x, int64_t n, float h) {
   Eigen::VectorXd g(n);
   for (int64_t i = 0; i < n; ++i) {
     const float saved = x[i];
@@ -23,9 +22,8 @@ Eigen::VectorXd NumericGradient(const std::function<double()>& loss, float* x, i
   return g;
 }
 
-GradientComparison CompareGradients(const Eigen::VectorXd& analytic,
-                                    const Eigen::VectorXd& numeric, double abs_tol,
-                                    double rel_tol) {
+GradientComparison CompareGradients(const Eigen::VectorXd& analytic, const Eigen::VectorXd& numeric,
+                                    double abs_tol, double rel_tol) {
   GradientComparison c;
   c.relative_error = (analytic - numeric).norm() / std::max(numeric.norm(), 1e-8);
   double worst = -1;
@@ -34,10 +32,10 @@ GradientComparison CompareGradients(const Eigen::VectorXd& analytic,
     if (err > abs_tol + rel_tol * std::abs(numeric(i))) ++c.outliers;
     if (err > worst) {
       worst = err;
-      c.worst = fmt::format("worst element {} of {}: analytic {} numeric {} (relative norm "
-                            "error {}, |numeric| {})",
-                            i, numeric.size(), analytic(i), numeric(i), c.relative_error,
-                            numeric.norm());
+      c.worst = fmt::format(
+          "worst element {} of {}: analytic {} numeric {} (relative norm "
+          "error {}, |numeric| {})",
+          i, numeric.size(), analytic(i), numeric(i), c.relative_error, numeric.norm());
     }
   }
   return c;

@@ -1,8 +1,8 @@
 // Gradient checks and behaviour of the heads: deterministic policy, Gaussian policy (both log-std
 // modes, Fisher-vector products), Q critic with grad_a Q, value function, discriminator.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/common/error.h"
 #include "core/nets/conjugate_gradient.h"
@@ -26,8 +26,11 @@ Eigen::VectorXd Flat(const Matrix& m) {
 }
 
 TEST(DeterministicPolicyTest, ActionsStayWithinTheBounds) {
-  DeterministicPolicy pi({.obs_dim = 4, .act_dim = 3, .hidden = {16, 16},
-                          .action_low = {-2.0f, 0.0f, -1.0f}, .action_high = {2.0f, 1.0f, 3.0f}},
+  DeterministicPolicy pi({.obs_dim = 4,
+                          .act_dim = 3,
+                          .hidden = {16, 16},
+                          .action_low = {-2.0f, 0.0f, -1.0f},
+                          .action_high = {2.0f, 1.0f, 3.0f}},
                          1);
   std::mt19937_64 rng(2);
   const Matrix a = pi.Forward(RandomMatrix(4, 500, rng, 100.0f));
@@ -48,8 +51,11 @@ TEST(DeterministicPolicyTest, RejectsBadBounds) {
 }
 
 TEST(DeterministicPolicyTest, GradientsMatchFiniteDifferences) {
-  DeterministicPolicy pi({.obs_dim = 4, .act_dim = 2, .hidden = {8, 8},
-                          .action_low = {-3.0f, 0.0f}, .action_high = {1.0f, 0.5f}},
+  DeterministicPolicy pi({.obs_dim = 4,
+                          .act_dim = 2,
+                          .hidden = {8, 8},
+                          .action_low = {-3.0f, 0.0f},
+                          .action_high = {1.0f, 0.5f}},
                          3);
   std::mt19937_64 rng(4);
   const Matrix obs = RandomMatrix(4, 5, rng);
@@ -58,14 +64,17 @@ TEST(DeterministicPolicyTest, GradientsMatchFiniteDifferences) {
   pi.parameters().ZeroGrad();
   pi.Backward(r);
   const Eigen::VectorXd numeric =
-      NumericGradient([&] { return WeightedSum(r, pi.Forward(obs)); },
-                      pi.parameters().value_data(), pi.parameters().size(), 1e-3f);
+      NumericGradient([&] { return WeightedSum(r, pi.Forward(obs)); }, pi.parameters().value_data(),
+                      pi.parameters().size(), 1e-3f);
   EXPECT_GRADIENTS_NEAR(Grads(pi.parameters()), numeric, 2e-3, 1e-2, 2);
 }
 
 GaussianPolicy MakeGaussian(LogStdMode mode, uint64_t seed) {
-  return GaussianPolicy({.obs_dim = 4, .act_dim = 2, .hidden = {8, 8},
-                         .log_std_mode = mode, .initial_log_std = -0.3f,
+  return GaussianPolicy({.obs_dim = 4,
+                         .act_dim = 2,
+                         .hidden = {8, 8},
+                         .log_std_mode = mode,
+                         .initial_log_std = -0.3f,
                          .output_init_scale = 1.0f},
                         seed);
 }
@@ -101,8 +110,7 @@ TEST(GaussianPolicyTest, SamplesFollowMeanAndStd) {
   pi.Sample(rng, a);
   for (int i = 0; i < 2; ++i) {
     const double mean = a.row(i).cast<double>().mean();
-    const double std =
-        std::sqrt((a.row(i).cast<double>().array() - mean).square().mean());
+    const double std = std::sqrt((a.row(i).cast<double>().array() - mean).square().mean());
     EXPECT_NEAR(mean, pi.mean()(i, 0), 0.02);
     EXPECT_NEAR(std, std::exp(pi.log_std()(i, 0)), 0.02);
   }
@@ -127,8 +135,8 @@ TEST(GaussianPolicyTest, LogProbAndEntropyGradientsMatchFiniteDifferences) {
     loss();
     pi.parameters().ZeroGrad();
     pi.Backward(a, c, e);
-    const Eigen::VectorXd numeric = NumericGradient(loss, pi.parameters().value_data(),
-                                                    pi.parameters().size(), 1e-2f);
+    const Eigen::VectorXd numeric =
+        NumericGradient(loss, pi.parameters().value_data(), pi.parameters().size(), 1e-2f);
     EXPECT_GRADIENTS_NEAR(Grads(pi.parameters()), numeric, 2e-3, 1e-2, 0);
   }
 }
@@ -249,8 +257,8 @@ TEST(DiscriminatorTest, LogitLossGradientMatchesFiniteDifferences) {
   d << d_expert, d_agent;
   disc.parameters().ZeroGrad();
   disc.Backward(d);
-  const Eigen::VectorXd numeric = NumericGradient(loss, disc.parameters().value_data(),
-                                                  disc.parameters().size(), 1e-2f);
+  const Eigen::VectorXd numeric =
+      NumericGradient(loss, disc.parameters().value_data(), disc.parameters().size(), 1e-2f);
   EXPECT_GRADIENTS_NEAR(Grads(disc.parameters()), numeric, 2e-3, 1e-2, 0);
 }
 

@@ -1,9 +1,9 @@
 // Losses: gradients against finite differences, logit-space losses finite for huge logits.
 #include "core/nets/losses.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "tests/nets/gradient_check.h"
 
@@ -74,11 +74,10 @@ TEST(LossesTest, MseGradientsMatchFiniteDifferences) {
   WeightedMseLoss(pred, target, w, d, 0.5f);
   EXPECT_GRADIENTS_NEAR(
       Flat(d),
-      NumericGradient([&] { return WeightedMseLoss(pred, target, w, sink, 0.5f); }, pred.data(),
-                      6, 1e-2f),
+      NumericGradient([&] { return WeightedMseLoss(pred, target, w, sink, 0.5f); }, pred.data(), 6,
+                      1e-2f),
       1e-4, 1e-3, 0);
-  EXPECT_NEAR(MseLoss(pred, target, d),
-              (pred - target).cast<double>().squaredNorm() / 6, 1e-6);
+  EXPECT_NEAR(MseLoss(pred, target, d), (pred - target).cast<double>().squaredNorm() / 6, 1e-6);
   EXPECT_NEAR(WeightedMseLoss(pred, target, RowVector::Ones(6), sink), MseLoss(pred, target, d),
               1e-6);
 }

@@ -127,9 +127,8 @@ TEST(MlpTest, RejectsWrongShapes) {
   Net n = MakeNet(Activation::kRelu, Activation::kIdentity, 1);
   EXPECT_THROW(n.mlp.Forward(n.params, Matrix::Zero(4, 2)), Error);
   n.mlp.Forward(n.params, Matrix::Zero(5, 2));
-  EXPECT_THROW(n.mlp.Backward(n.params, Matrix::Zero(3, 3), GradMode::kParams,
-                              n.params.grad_data()),
-               Error);
+  EXPECT_THROW(
+      n.mlp.Backward(n.params, Matrix::Zero(3, 3), GradMode::kParams, n.params.grad_data()), Error);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 // Prints "key=value" lines; rates are the median of --repeats timed runs of ~--seconds each.
 #include <cblas.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -16,8 +17,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/nets/critic.h"
 #include "core/nets/deterministic_policy.h"
@@ -109,8 +108,8 @@ struct Ddpg {
   double Flops() const {
     const Mlp& pi = actor.mlp();
     const Mlp& q = critic.mlp();
-    return pi.ForwardFlops(kBatch) + q.ForwardFlops(kBatch)                        // target
-           + q.ForwardFlops(kBatch) + q.BackwardFlops(kBatch, GradMode::kParams)   // critic
+    return pi.ForwardFlops(kBatch) + q.ForwardFlops(kBatch)                       // target
+           + q.ForwardFlops(kBatch) + q.BackwardFlops(kBatch, GradMode::kParams)  // critic
            + pi.ForwardFlops(kBatch) + q.ForwardFlops(kBatch) +
            q.BackwardFlops(kBatch, GradMode::kInputOnly) +
            pi.BackwardFlops(kBatch, GradMode::kParams);  // actor
@@ -161,8 +160,8 @@ double SgemmPeak(int n, double seconds, int repeats) {
   Matrix c(n, n);
   const double rate = Rate(
       [&] {
-        cblas_sgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, n, 1.0f, a.data(), n,
-                    b.data(), n, 0.0f, c.data(), n);
+        cblas_sgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, n, 1.0f, a.data(), n, b.data(),
+                    n, 0.0f, c.data(), n);
       },
       seconds, repeats);
   return rate * 2.0 * n * n * n / 1e9;

@@ -1,9 +1,9 @@
 // Adam and SGD against hand-computed steps, gradient clipping, L2, Polyak, optimiser state.
 #include "core/nets/optimiser.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/common/error.h"
 #include "core/nets/critic.h"
@@ -137,7 +137,7 @@ TEST(OptimiserStateTest, RestoredAdamContinuesIdentically) {
   }
   Sgd sgd(p.layout(), {.momentum = 0.9f});
   EXPECT_THROW(sgd.LoadState(saved), Error);  // another kind
-  EXPECT_THROW(wrong.Step(p), Error);           // parameters of another layout
+  EXPECT_THROW(wrong.Step(p), Error);         // parameters of another layout
 }
 
 TEST(OptimiserStateTest, SgdMomentumRoundTrips) {
