@@ -17,6 +17,9 @@ std::string TaskName(InsertionEnv::Kind kind, bool shaped) {
          (shaped ? "-shaped" : "");
 }
 
+constexpr const char* kJointNames[InsertionEnv::kJoints] = {"j1", "j2", "j3", "j4",
+                                                            "j5", "j6", "j7"};
+
 // Column c of a site's rotation matrix: the site's c axis in world coordinates.
 double Axis(const double* xmat, int c, int row) { return xmat[3 * row + c]; }
 
@@ -39,10 +42,14 @@ InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedM
       terminate_on_success_(config.Get<bool>("terminate_on_success", true)) {
   const mjModel* m = this->model();
   for (int i = 0; i < kJoints; ++i) {
-    joints_[i] = lookup().Joint("j" + std::to_string(i + 1));
+    joints_[i] = lookup().Joint(kJointNames[i]);
     if (m->actuator_trntype[i] != mjTRN_JOINT || m->actuator_trnid[2 * i] != joints_[i].id) {
-      lookup().Fail("actuator " + std::to_string(i) + " does not drive joint 'j" +
-                    std::to_string(i + 1) + "'");
+      std::string what = "has actuator ";
+      what += std::to_string(i);
+      what += " not driving joint '";
+      what += kJointNames[i];
+      what += "'";
+      lookup().Fail(what);
     }
   }
   // Actions are target increments, not the servo targets themselves: the box is [-1, 1].
