@@ -7,8 +7,8 @@
 namespace apprentice::envs {
 namespace {
 
-constexpr const char* kJoints[] = {"root",  "hip_1", "ankle_1", "hip_2", "ankle_2",
-                                   "hip_3", "ankle_3", "hip_4", "ankle_4"};
+constexpr const char* kJoints[] = {"root",  "hip_1",   "ankle_1", "hip_2",  "ankle_2",
+                                   "hip_3", "ankle_3", "hip_4",   "ankle_4"};
 constexpr int kBodies = 13;  // cfrc_ext rows observed: bodies 1..13
 
 }  // namespace

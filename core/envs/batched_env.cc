@@ -25,8 +25,7 @@ BatchedEnv::BatchedEnv(const Env& prototype, int num_envs, int num_threads) {
   for (int w = 1; w < threads; ++w) workers_.emplace_back([this, w] { WorkerLoop(w); });
 }
 
-BatchedEnv::BatchedEnv(std::string_view task, const Config& config, int num_envs,
-                       int num_threads)
+BatchedEnv::BatchedEnv(std::string_view task, const Config& config, int num_envs, int num_threads)
     : BatchedEnv(*MakeEnv(task, config), num_envs, num_threads) {}
 
 BatchedEnv::~BatchedEnv() {
@@ -48,9 +47,9 @@ void BatchedEnv::Reset(uint64_t seed) {
   for (int i = 0; i < size(); ++i) {
     episodes_[i] = 0;
     results_[i] = StepResult{};
-    envs_[i]->Reset(EpisodeSeed(seed_, i, 0),
-                    std::span<float>(observations_).subspan(static_cast<size_t>(i) * obs_dim,
-                                                            obs_dim));
+    envs_[i]->Reset(
+        EpisodeSeed(seed_, i, 0),
+        std::span<float>(observations_).subspan(static_cast<size_t>(i) * obs_dim, obs_dim));
   }
 }
 
@@ -58,8 +57,7 @@ void BatchedEnv::Step(std::span<const float> actions) {
   const size_t expected = static_cast<size_t>(size()) * spec().act_dim;
   if (actions.size() != expected) {
     throw Error(ErrorCode::kInvalidArgument, "BatchedEnv::Step needs " + std::to_string(expected) +
-                                                 " actions, got " +
-                                                 std::to_string(actions.size()));
+                                                 " actions, got " + std::to_string(actions.size()));
   }
   actions_ = actions;
   if (workers_.empty()) {

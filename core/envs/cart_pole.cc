@@ -50,9 +50,8 @@ void CartPole::ResetState(Rng& rng) {
 }
 
 StepResult CartPole::Advance(std::span<const float> action) {
-  const double force =
-      continuous_ ? kForce * std::clamp(static_cast<double>(action[0]), -1.0, 1.0)
-                  : (ContinuousToDiscrete(action[0], 2) == 1 ? kForce : -kForce);
+  const double force = continuous_ ? kForce * std::clamp(static_cast<double>(action[0]), -1.0, 1.0)
+                                   : (ContinuousToDiscrete(action[0], 2) == 1 ? kForce : -kForce);
   auto& [x, x_dot, theta, theta_dot] = state_;
   const double cos_t = std::cos(theta);
   const double sin_t = std::sin(theta);

@@ -20,9 +20,9 @@ EpisodicEnv::EpisodicEnv(EnvSpec spec, const Config& config) : spec_(std::move(s
 
 void EpisodicEnv::Reset(uint64_t seed, std::span<float> obs) {
   if (obs.size() != static_cast<size_t>(spec_.obs_dim)) {
-    throw Error(ErrorCode::kInvalidArgument, spec_.name + ": Reset() needs an observation buffer of " +
-                                                 std::to_string(spec_.obs_dim) + " floats, got " +
-                                                 std::to_string(obs.size()));
+    throw Error(ErrorCode::kInvalidArgument,
+                spec_.name + ": Reset() needs an observation buffer of " +
+                    std::to_string(spec_.obs_dim) + " floats, got " + std::to_string(obs.size()));
   }
   rng_.Seed(seed);
   steps_ = 0;

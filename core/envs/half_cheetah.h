@@ -16,7 +16,6 @@ class HalfCheetah final : public PlanarLocomotionEnv {
   explicit HalfCheetah(const Config& config = Config());
   HalfCheetah(const Config& config, LoadedModel model);
   std::unique_ptr<Env> Clone() const override;
-
 };
 
 }  // namespace apprentice::envs

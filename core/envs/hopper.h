@@ -17,6 +17,7 @@ class Hopper final : public PlanarLocomotionEnv {
   explicit Hopper(const Config& config = Config());
   Hopper(const Config& config, LoadedModel model);
   std::unique_ptr<Env> Clone() const override;
+
  private:
   bool IsHealthy() const override;
 };

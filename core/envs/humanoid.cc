@@ -7,10 +7,10 @@ namespace apprentice::envs {
 namespace {
 
 constexpr const char* kJoints[] = {
-    "root",           "abdomen_z",       "abdomen_y",   "abdomen_x",      "right_hip_x",
-    "right_hip_z",    "right_hip_y",     "right_knee",  "left_hip_x",     "left_hip_z",
-    "left_hip_y",     "left_knee",       "right_shoulder1", "right_shoulder2", "right_elbow",
-    "left_shoulder1", "left_shoulder2",  "left_elbow"};
+    "root",           "abdomen_z",      "abdomen_y",       "abdomen_x",       "right_hip_x",
+    "right_hip_z",    "right_hip_y",    "right_knee",      "left_hip_x",      "left_hip_z",
+    "left_hip_y",     "left_knee",      "right_shoulder1", "right_shoulder2", "right_elbow",
+    "left_shoulder1", "left_shoulder2", "left_elbow"};
 constexpr int kBodies = 13;
 
 }  // namespace
@@ -79,8 +79,7 @@ StepResult Humanoid::Advance(std::span<const float> action) {
     const double velocity = (center_of_mass_x() - com_before) / dt();
     const bool healthy = z > 1.0 && z < 2.0;
     result.terminated = terminate_when_unhealthy_ && !healthy;
-    result.dense_reward =
-        1.25 * velocity + (healthy ? 5.0 : 0.0) - 0.1 * ctrl - ContactCost();
+    result.dense_reward = 1.25 * velocity + (healthy ? 5.0 : 0.0) - 0.1 * ctrl - ContactCost();
   }
   result.reward = result.dense_reward;
   return result;

@@ -29,8 +29,8 @@ InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config)
     : InsertionEnv(kind, shaped, config, LoadTaskModel(ModelName(kind), config)) {}
 
 InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedModel model)
-    : MujocoEnv(BoxSpec(TaskName(kind, shaped), 26, kJoints, -1, 1, 250), config,
-                std::move(model), 10),
+    : MujocoEnv(BoxSpec(TaskName(kind, shaped), 26, kJoints, -1, 1, 250), config, std::move(model),
+                10),
       kind_(kind),
       shaped_(shaped),
       tip_(lookup().Site("tool_tip")),
@@ -145,8 +145,8 @@ StepResult InsertionEnv::Advance(std::span<const float> action) {
   for (int i = 0; i < kJoints; ++i) {
     const int id = joints_[i].id;
     const double a = std::clamp(static_cast<double>(action[i]), -1.0, 1.0);
-    targets_[i] = std::clamp(targets_[i] + a * max_step_, m->jnt_range[2 * id],
-                             m->jnt_range[2 * id + 1]);
+    targets_[i] =
+        std::clamp(targets_[i] + a * max_step_, m->jnt_range[2 * id], m->jnt_range[2 * id + 1]);
     d->ctrl[i] = targets_[i];
   }
   StepPhysics();

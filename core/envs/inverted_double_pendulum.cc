@@ -40,8 +40,8 @@ StepResult InvertedDoublePendulum::Advance(std::span<const float> action) {
   StepResult result;
   result.terminated = z <= 1.0;
   const double alive = result.terminated ? 0.0 : 10.0;
-  result.dense_reward = alive - (0.01 * x * x + (z - 2.0) * (z - 2.0)) -
-                        (1e-3 * v1 * v1 + 5e-3 * v2 * v2);
+  result.dense_reward =
+      alive - (0.01 * x * x + (z - 2.0) * (z - 2.0)) - (1e-3 * v1 * v1 + 5e-3 * v2 * v2);
   result.reward = result.dense_reward;
   return result;
 }

@@ -39,10 +39,9 @@ void MountainCar::ResetState(Rng& rng) {
 
 StepResult MountainCar::Advance(std::span<const float> action) {
   const double a = std::clamp(static_cast<double>(action[0]), -1.0, 1.0);
-  const double push =
-      continuous_ ? 0.0015 * a : 0.001 * (ContinuousToDiscrete(action[0], 3) - 1);
-  velocity_ = std::clamp(velocity_ + push - 0.0025 * std::cos(3.0 * position_), -kMaxSpeed,
-                         kMaxSpeed);
+  const double push = continuous_ ? 0.0015 * a : 0.001 * (ContinuousToDiscrete(action[0], 3) - 1);
+  velocity_ =
+      std::clamp(velocity_ + push - 0.0025 * std::cos(3.0 * position_), -kMaxSpeed, kMaxSpeed);
   position_ = std::clamp(position_ + velocity_, kMinPosition, kMaxPosition);
   if (position_ == kMinPosition && velocity_ < 0.0) velocity_ = 0.0;
   StepResult result;

@@ -7,8 +7,7 @@
 
 namespace apprentice::envs {
 
-MujocoEnv::MujocoEnv(EnvSpec spec, const Config& config, LoadedModel model,
-                     int default_frame_skip)
+MujocoEnv::MujocoEnv(EnvSpec spec, const Config& config, LoadedModel model, int default_frame_skip)
     : EpisodicEnv(spec, config),
       model_(std::move(model)),
       data_(mj_makeData(model_.model.get())),
@@ -17,8 +16,8 @@ MujocoEnv::MujocoEnv(EnvSpec spec, const Config& config, LoadedModel model,
       frame_skip_(config.Get<int>("frame_skip", default_frame_skip)) {
   if (data_ == nullptr) throw Error(ErrorCode::kModel, spec.name + ": mj_makeData failed");
   if (frame_skip_ <= 0) {
-    throw Error(ErrorCode::kConfig, config.source() + ": " + spec.name +
-                                        ": frame_skip must be positive");
+    throw Error(ErrorCode::kConfig,
+                config.source() + ": " + spec.name + ": frame_skip must be positive");
   }
   lookup_.RequireActuators(spec.act_dim);
   // Gymnasium takes the action box from the actuators' control ranges.
@@ -34,9 +33,9 @@ MujocoEnv::MujocoEnv(EnvSpec spec, const Config& config, LoadedModel model,
 void MujocoEnv::SetState(std::span<const double> qpos, std::span<const double> qvel) {
   const mjModel* m = model();
   if (qpos.size() != static_cast<size_t>(m->nq) || qvel.size() != static_cast<size_t>(m->nv)) {
-    throw Error(ErrorCode::kInvalidArgument, spec().name + ": SetState needs nq=" +
-                                                 std::to_string(m->nq) + ", nv=" +
-                                                 std::to_string(m->nv));
+    throw Error(ErrorCode::kInvalidArgument, spec().name +
+                                                 ": SetState needs nq=" + std::to_string(m->nq) +
+                                                 ", nv=" + std::to_string(m->nv));
   }
   std::copy(qpos.begin(), qpos.end(), data_->qpos);
   std::copy(qvel.begin(), qvel.end(), data_->qvel);

@@ -2,10 +2,10 @@
 // stepping with the action written to ctrl, and Gymnasium's reset-noise conventions.
 #pragma once
 
+#include <mujoco/mujoco.h>
+
 #include <span>
 #include <string>
-
-#include <mujoco/mujoco.h>
 
 #include "core/common/config.h"
 #include "core/envs/episodic_env.h"

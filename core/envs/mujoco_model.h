@@ -2,12 +2,12 @@
 // by-name lookups every task uses, so a task works on any model that has its named elements.
 #pragma once
 
+#include <mujoco/mujoco.h>
+
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
-
-#include <mujoco/mujoco.h>
 
 #include "core/common/config.h"
 

@@ -6,8 +6,7 @@
 namespace apprentice::envs {
 
 PlanarLocomotionEnv::PlanarLocomotionEnv(EnvSpec spec, const Config& config, LoadedModel model,
-                                         int default_frame_skip,
-                                         PlanarLocomotionOptions options)
+                                         int default_frame_skip, PlanarLocomotionOptions options)
     : MujocoEnv(std::move(spec), config, std::move(model), default_frame_skip),
       options_(std::move(options)),
       terminate_when_unhealthy_(config.Get<bool>("terminate_when_unhealthy", true)) {

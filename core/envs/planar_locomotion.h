@@ -32,8 +32,8 @@ class PlanarLocomotionEnv : public MujocoEnv {
   double forward_position() const { return data()->qpos[joints_[0].qpos]; }
 
  protected:
-  PlanarLocomotionEnv(EnvSpec spec, const Config& config, LoadedModel model,
-                      int default_frame_skip, PlanarLocomotionOptions options);
+  PlanarLocomotionEnv(EnvSpec spec, const Config& config, LoadedModel model, int default_frame_skip,
+                      PlanarLocomotionOptions options);
   virtual bool IsHealthy() const { return true; }
   double qpos_of(int joint_index) const { return data()->qpos[joints_[joint_index].qpos]; }
   const std::vector<JointRef>& joints() const { return joints_; }

@@ -6,10 +6,9 @@
 namespace apprentice::envs {
 namespace {
 
-constexpr const char* kArm[] = {"r_shoulder_pan_joint", "r_shoulder_lift_joint",
-                                "r_upper_arm_roll_joint", "r_elbow_flex_joint",
-                                "r_forearm_roll_joint",   "r_wrist_flex_joint",
-                                "r_wrist_roll_joint"};
+constexpr const char* kArm[] = {
+    "r_shoulder_pan_joint", "r_shoulder_lift_joint", "r_upper_arm_roll_joint", "r_elbow_flex_joint",
+    "r_forearm_roll_joint", "r_wrist_flex_joint",    "r_wrist_roll_joint"};
 
 }  // namespace
 

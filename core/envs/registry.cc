@@ -69,8 +69,7 @@ std::unique_ptr<Env> DoublePendulumSparse4(const Config& config) {
     return static_cast<const InvertedDoublePendulum&>(env).cos_first_angle();
   };
   return std::make_unique<ThresholdSparse>(std::make_unique<InvertedDoublePendulum>(config),
-                                           cos_theta1,
-                                           config.Get<double>("sparse_threshold", 0.89),
+                                           cos_theta1, config.Get<double>("sparse_threshold", 0.89),
                                            "inverted-double-pendulum-sparse4");
 }
 
@@ -93,8 +92,7 @@ std::span<const TaskEntry> Tasks() {
       {"walker2d", "Gymnasium v5 Walker2d, obs 17, act 6", Make<Walker2d>},
       {"halfcheetah", "Gymnasium v5 HalfCheetah, obs 17, act 6", Make<HalfCheetah>},
       {"swimmer", "Gymnasium v5 Swimmer, obs 8, act 2", Make<Swimmer>},
-      {"inverted-pendulum", "Gymnasium v5 InvertedPendulum, obs 4, act 1",
-       Make<InvertedPendulum>},
+      {"inverted-pendulum", "Gymnasium v5 InvertedPendulum, obs 4, act 1", Make<InvertedPendulum>},
       {"inverted-double-pendulum", "Gymnasium v5 InvertedDoublePendulum, obs 9, act 1",
        Make<InvertedDoublePendulum>},
       {"reacher", "Gymnasium v5 Reacher, obs 10, act 2", Make<Reacher>},
@@ -122,8 +120,9 @@ std::span<const TaskEntry> Tasks() {
        DoublePendulumSparse4},
       {"cartpole-sparse2", "TYPE2: +1 once up for 200 steps (sparse_steps)", CartPoleSparse2},
       {"mountaincar-sparse1", "TYPE1: +1 and done at the goal", MountainCarSparse1},
-      {"reacher-sparse1", "TYPE1: +1 and done within 0.01 for 5 steps (sparse_threshold, "
-                          "sparse_steps)",
+      {"reacher-sparse1",
+       "TYPE1: +1 and done within 0.01 for 5 steps (sparse_threshold, "
+       "sparse_steps)",
        ReacherSparse1},
       {"peg-insertion", "7-DoF arm peg-in-hole, +1 on insertion",
        Insertion<InsertionEnv::Kind::kPeg, false>},
@@ -142,7 +141,8 @@ std::unique_ptr<Env> MakeEnv(std::string_view name, const Config& config) {
     if (task.name == name) return task.make(config);
   }
   std::string known;
-  for (const TaskEntry& task : Tasks()) known += (known.empty() ? "" : ", ") + std::string(task.name);
+  for (const TaskEntry& task : Tasks())
+    known += (known.empty() ? "" : ", ") + std::string(task.name);
   throw Error(ErrorCode::kConfig, config.source() + ": unknown task '" + std::string(name) +
                                       "'; known tasks: " + known);
 }

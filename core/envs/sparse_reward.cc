@@ -89,8 +89,7 @@ double ProgressSparse::ApplyRule(double value, StepResult&) {
 
 ThresholdSparse::ThresholdSparse(std::unique_ptr<Env> inner, Probe value, double threshold,
                                  std::string name)
-    : SparseRewardEnv(std::move(inner), std::move(value), std::move(name)),
-      threshold_(threshold) {}
+    : SparseRewardEnv(std::move(inner), std::move(value), std::move(name)), threshold_(threshold) {}
 
 std::unique_ptr<Env> ThresholdSparse::Clone() const {
   return std::make_unique<ThresholdSparse>(CloneInner(), probe(), threshold_, spec().name);

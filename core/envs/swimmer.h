@@ -16,7 +16,6 @@ class Swimmer final : public PlanarLocomotionEnv {
   explicit Swimmer(const Config& config = Config());
   Swimmer(const Config& config, LoadedModel model);
   std::unique_ptr<Env> Clone() const override;
-
 };
 
 }  // namespace apprentice::envs

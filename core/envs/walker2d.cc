@@ -7,8 +7,15 @@ namespace {
 
 PlanarLocomotionOptions Options() {
   PlanarLocomotionOptions o;
-  o.joints = {"rootx",      "rootz",      "rooty",          "thigh_joint",    "leg_joint",
-              "foot_joint", "thigh_left_joint", "leg_left_joint", "foot_left_joint"};
+  o.joints = {"rootx",
+              "rootz",
+              "rooty",
+              "thigh_joint",
+              "leg_joint",
+              "foot_joint",
+              "thigh_left_joint",
+              "leg_left_joint",
+              "foot_left_joint"};
   o.excluded_positions = 1;
   o.ctrl_weight = 1e-3;
   o.healthy_reward = 1.0;

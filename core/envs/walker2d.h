@@ -18,6 +18,7 @@ class Walker2d final : public PlanarLocomotionEnv {
   explicit Walker2d(const Config& config = Config());
   Walker2d(const Config& config, LoadedModel model);
   std::unique_ptr<Env> Clone() const override;
+
  private:
   bool IsHealthy() const override;
 };

@@ -1,11 +1,12 @@
 // BatchedEnv equals K single envs stepped separately, with and without worker threads, and
 // auto-reset keeps the final observation apart from the reset one.
-#include <vector>
+#include "core/envs/batched_env.h"
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "core/common/error.h"
-#include "core/envs/batched_env.h"
 #include "core/envs/mujoco_env.h"
 #include "core/envs/registry.h"
 #include "tests/envs/env_test_util.h"
@@ -82,8 +83,7 @@ TEST(BatchedEnvTest, AutoResetKeepsTheFinalObservationSeparately) {
   std::vector<float> actions(2 * 6, 0.3f);
   batch.Step(actions);
   batch.Step(actions);
-  const std::vector<float> before_last(batch.observations().begin(),
-                                       batch.observations().end());
+  const std::vector<float> before_last(batch.observations().begin(), batch.observations().end());
   batch.Step(actions);
   ASSERT_TRUE(batch.results()[0].truncated);
   ASSERT_FALSE(batch.results()[0].terminated);

@@ -4,13 +4,13 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/common/config.h"
-#include "core/envs/env.h"
 #include "core/envs/embedded_models.h"
+#include "core/envs/env.h"
 #include "core/envs/mujoco_env.h"
 #include "core/envs/random.h"
 

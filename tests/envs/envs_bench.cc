@@ -1,8 +1,9 @@
 // envs_bench: env steps per second on one core with uniform random actions, beside the raw
 // mj_step rate of the same model and frame_skip, measured in the same run (interleaved rounds,
 // best of each). Both replay one recorded workload (actions and episode starts), so they
-// simulate identical states and the ratio is the env layer's overhead alone. Last line: RESULT envs <task>_ratio_vs_raw=... for hopper, halfcheetah,
-// walker2d and humanoid. Usage: envs_bench [seconds_per_measurement (default 0.5)]
+// simulate identical states and the ratio is the env layer's overhead alone. Last line: RESULT envs
+// <task>_ratio_vs_raw=... for hopper, halfcheetah, walker2d and humanoid. Usage: envs_bench
+// [seconds_per_measurement (default 0.5)]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -28,8 +29,8 @@ double Seconds(Clock::time_point since) {
 // A fixed workload: random actions and the episode boundaries an actor would meet, so the env
 // and raw mj_step replay exactly the same physics.
 struct Workload {
-  std::vector<float> actions;           // steps × act_dim
-  std::vector<long> reset_after;        // step indices after which the episode ended
+  std::vector<float> actions;                   // steps × act_dim
+  std::vector<long> reset_after;                // step indices after which the episode ended
   std::vector<std::vector<double>> qpos, qvel;  // initial state of episode 1, 2, ...
   long steps = 0;
 };

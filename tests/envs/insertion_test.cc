@@ -1,13 +1,14 @@
 // The insertion tasks can be solved by a scripted IK controller (so a demonstrator can exist),
 // pay the sparse reward exactly on success, and expose the poses a demonstrator needs.
+#include "core/envs/insertion.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 #include <array>
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Dense>
-#include <gtest/gtest.h>
-
-#include "core/envs/insertion.h"
 #include "tests/envs/env_test_util.h"
 
 namespace apprentice::envs {
@@ -106,8 +107,8 @@ TEST(InsertionTest, ScriptedIkInsertsThePegAndGetsTheSparseReward) {
   for (uint64_t seed : {1, 2}) {
     const auto results = script.Insert(seed);
     ASSERT_FALSE(results.empty());
-    EXPECT_TRUE(results.back().success) << "seed " << seed << ": tip " << env.goal_distance()
-                                        << " m from the goal";
+    EXPECT_TRUE(results.back().success)
+        << "seed " << seed << ": tip " << env.goal_distance() << " m from the goal";
     EXPECT_TRUE(results.back().terminated);
     EXPECT_EQ(results.back().reward, 1.0);
     for (size_t t = 0; t + 1 < results.size(); ++t) {

@@ -1,11 +1,11 @@
 // A user's model that lacks what a task needs fails with an error naming the missing element;
 // a good user model replaces the embedded one.
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "core/common/error.h"
 #include "core/envs/registry.h"
@@ -22,8 +22,9 @@ class ModelFile {
  public:
   explicit ModelFile(const std::string& xml)
       : path_(std::filesystem::temp_directory_path() /
-              ("apprentice_envs_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-               "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+              ("apprentice_envs_" +
+               std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
                std::to_string(counter_++) + ".xml")) {
     std::ofstream(path_) << xml;
   }
@@ -63,8 +64,8 @@ TEST(ModelErrorsTest, MissingBodyIsNamed) {
 }
 
 TEST(ModelErrorsTest, MissingSiteIsNamed) {
-  ModelFile file(Replace(EmbeddedXml("inverted_double_pendulum"), "site name=\"tip\"",
-                         "site name=\"end\""));
+  ModelFile file(
+      Replace(EmbeddedXml("inverted_double_pendulum"), "site name=\"tip\"", "site name=\"end\""));
   const std::string error = ModelError("inverted-double-pendulum", file.config());
   EXPECT_NE(error.find("site 'tip'"), std::string::npos) << error;
 }
@@ -93,9 +94,10 @@ TEST(ModelErrorsTest, UserModelReplacesTheEmbeddedOne) {
   EXPECT_EQ(mujoco.model_label(), file.path());
   EXPECT_EQ(mujoco.model()->actuator_gear[2 * 6], 50.0);
   // Extra elements the task does not need are fine: obs still come from the named joints.
-  ModelFile extra(Replace(EmbeddedXml("hopper"), "<worldbody>",
-                          "<worldbody><body name=\"box\" pos=\"2 0 0.5\"><joint name=\"spin\" "
-                          "type=\"hinge\" limited=\"false\"/><geom type=\"box\" size=\"0.1 0.1 0.1\"/></body>"));
+  ModelFile extra(Replace(
+      EmbeddedXml("hopper"), "<worldbody>",
+      "<worldbody><body name=\"box\" pos=\"2 0 0.5\"><joint name=\"spin\" "
+      "type=\"hinge\" limited=\"false\"/><geom type=\"box\" size=\"0.1 0.1 0.1\"/></body>"));
   EXPECT_EQ(ModelError("hopper", extra.config()), "");
 }
 

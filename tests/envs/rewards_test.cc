@@ -1,10 +1,10 @@
 // Rewards against hand-computed values for known states, and termination thresholds.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/envs/ant.h"
 #include "core/envs/cart_pole.h"
@@ -42,7 +42,7 @@ TEST(HopperTest, RewardIsForwardVelocityPlusHealthyMinusControl) {
   const double x0 = env.data()->qpos[0];
   const StepResult r = StepWith(env, {0.5f, -0.5f, 0.25f});
   const double velocity = (env.data()->qpos[0] - x0) / 0.008;  // dt = 4 × 2 ms
-  EXPECT_NEAR(velocity, 1.0, 0.05);                             // flying sideways at 1 m/s
+  EXPECT_NEAR(velocity, 1.0, 0.05);                            // flying sideways at 1 m/s
   EXPECT_NEAR(r.reward, velocity + 1.0 - 1e-3 * (0.25 + 0.25 + 0.0625), 1e-9);
   EXPECT_EQ(r.reward, r.dense_reward);
   EXPECT_FALSE(r.terminated);

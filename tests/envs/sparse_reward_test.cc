@@ -1,16 +1,17 @@
 // Each sparse wrapper fires exactly at its threshold (on a scripted task), the registered
 // variants fire on the real tasks, and the dense reward always passes through.
-#include <memory>
-#include <vector>
+#include "core/envs/sparse_reward.h"
 
 #include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
 
 #include "core/envs/hopper.h"
 #include "core/envs/inverted_double_pendulum.h"
 #include "core/envs/mountain_car.h"
 #include "core/envs/reacher.h"
 #include "core/envs/registry.h"
-#include "core/envs/sparse_reward.h"
 #include "tests/envs/env_test_util.h"
 
 namespace apprentice::envs {
@@ -64,8 +65,8 @@ std::vector<double> SparseRewards(Env& env, int steps, std::vector<StepResult>* 
 
 TEST(GoalSparseTest, FiresAfterTheConsecutiveStepsWithinThreshold) {
   // Within 0.01 on steps 2, 3, 4 (broken at 5), then 6..10: the 5th consecutive is step 10.
-  GoalSparse env(std::make_unique<ScriptedEnv>(std::vector<double>{
-                     1, 0.5, 0.01, 0.005, 0.0, 0.0101, 0.01, 0.01, 0.0, 0.0, 0.01, 1}),
+  GoalSparse env(std::make_unique<ScriptedEnv>(std::vector<double>{1, 0.5, 0.01, 0.005, 0.0, 0.0101,
+                                                                   0.01, 0.01, 0.0, 0.0, 0.01, 1}),
                  Value, 0.01, 5, "goal");
   std::vector<StepResult> results;
   const auto r = SparseRewards(env, 10, &results);
@@ -91,8 +92,8 @@ TEST(StayUpSparseTest, PaysOnceOnTheStepTheCountIsReached) {
 
 TEST(ProgressSparseTest, PaysEachMarkOnceRelativeToTheResetPosition) {
   // Reset at x = 0.3, k = 1: marks at 1.3, 2.3, 3.3, ...
-  ProgressSparse env(std::make_unique<ScriptedEnv>(std::vector<double>{
-                         0.3, 0.8, 1.2999, 1.3, 1.5, 1.0, 1.4, 2.3, 4.4, 4.5}),
+  ProgressSparse env(std::make_unique<ScriptedEnv>(
+                         std::vector<double>{0.3, 0.8, 1.2999, 1.3, 1.5, 1.0, 1.4, 2.3, 4.4, 4.5}),
                      Value, 1.0, "progress");
   const auto r = SparseRewards(env, 9);
   // Step 8 passes 3.3 and 4.3 at once: two marks.
@@ -101,9 +102,9 @@ TEST(ProgressSparseTest, PaysEachMarkOnceRelativeToTheResetPosition) {
 }
 
 TEST(ThresholdSparseTest, PaysWhileStrictlyAboveTheThreshold) {
-  ThresholdSparse env(std::make_unique<ScriptedEnv>(std::vector<double>{
-                          1, 0.95, 0.89, 0.8901, 0.5, 1.0}),
-                      Value, 0.89, "threshold");
+  ThresholdSparse env(
+      std::make_unique<ScriptedEnv>(std::vector<double>{1, 0.95, 0.89, 0.8901, 0.5, 1.0}), Value,
+      0.89, "threshold");
   EXPECT_EQ(SparseRewards(env, 5), (std::vector<double>{1, 0, 1, 0, 1}));
 }
 
@@ -210,7 +211,8 @@ TEST(SparseVariantsTest, DoublePendulumSparse4FollowsCosTheta1) {
   StepResult r = env->Step(std::vector<float>{0}, obs);
   EXPECT_EQ(r.reward, 1.0);
   EXPECT_NEAR(r.dense_reward, 9.36, 1e-4);
-  pendulum.SetState(std::vector<double>{0, 0.5, -0.5}, std::vector<double>{0, 0, 0});  // cos 0.5 < 0.89
+  pendulum.SetState(std::vector<double>{0, 0.5, -0.5},
+                    std::vector<double>{0, 0, 0});  // cos 0.5 < 0.89
   r = env->Step(std::vector<float>{0}, obs);
   EXPECT_EQ(r.reward, 0.0);
 }

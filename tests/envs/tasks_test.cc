@@ -1,10 +1,10 @@
 // Every registered task: dimensions, determinism, finiteness under random actions, time limits.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/common/error.h"
 #include "core/envs/registry.h"
@@ -74,7 +74,8 @@ TEST(TasksTest, EveryRegisteredTaskHasDocumentedDimensions) {
     checked.insert(d.name);
   }
   // The table above must cover the whole registry.
-  for (const TaskEntry& task : Tasks()) EXPECT_TRUE(checked.count(std::string(task.name))) << task.name;
+  for (const TaskEntry& task : Tasks())
+    EXPECT_TRUE(checked.count(std::string(task.name))) << task.name;
 }
 
 TEST(TasksTest, DiscreteTasksDeclareTheirChoices) {
