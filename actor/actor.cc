@@ -126,6 +126,7 @@ void Actor::Run(uint64_t max_env_steps) {
   const auto& spec = envs_.spec();
   const int k = envs_.size(), n = spec.obs_dim, m = spec.act_dim;
   envs_.Reset(settings_.seed * 1000003ULL + static_cast<uint64_t>(identity_.index));
+  const auto started = Clock::now();
   while (!ShouldStop()) {
     if (max_env_steps > 0 && counters_.env_steps >= max_env_steps) break;
     if (paused_) {
@@ -175,8 +176,10 @@ void Actor::Run(uint64_t max_env_steps) {
   PublishAllPartial();
   PublishStats(true);
   chunk_writer_.WaitForAcks(std::chrono::seconds(2));
-  spdlog::info("actor stopping: {} env steps, {} episodes, {} chunks ({} dropped)", counters_.env_steps,
-               counters_.episodes, counters_.chunks_published, counters_.chunks_dropped);
+  const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  spdlog::info("actor stopping: {} env steps, {} episodes, {} chunks ({} dropped), steps_per_s={:.1f}",
+               counters_.env_steps, counters_.episodes, counters_.chunks_published, counters_.chunks_dropped,
+               seconds > 0 ? counters_.env_steps / seconds : 0.0);
 }
 
 }  // namespace apprentice::actor
