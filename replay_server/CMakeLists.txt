@@ -17,7 +17,7 @@ apprentice_library(apprentice_replay
 # The DDS edge and the process (core/dds and core/runtime are built by now).
 apprentice_library(apprentice_replay_service
   SOURCES replay_service.cc
-  DEPS apprentice_replay apprentice_dds apprentice_runtime)
+  DEPS apprentice_replay apprentice_dds apprentice_runtime apprentice_envs)
 apprentice_executable(apprentice-replay-server
   SOURCES main.cc
   DEPS apprentice_replay_service CLI11::CLI11)

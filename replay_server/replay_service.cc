@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 
 #include "core/common/error.h"
 #include "core/common/logging.h"
 #include "core/demos/reader.h"
+#include "core/envs/registry.h"
 #include "core/dds/reader.h"
 #include "core/dds/sequence.h"
 #include "core/dds/writer.h"
@@ -84,13 +86,48 @@ apprentice_msg_SampleStatus WireStatus(Status s) {
 ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
   const Config r = config.Section("replay");
   ReplayServiceConfig c;
-  c.obs_dim = r.Get<uint32_t>("obs_dim");
-  c.act_dim = r.Get<uint32_t>("act_dim");
-  c.task = r.Get<std::string>("task", "");
-  c.demos_path = r.Get<std::string>("demos", "");
+  // Dimensions: the task's (task.name through the env registry) unless replay.obs_dim/act_dim
+  // name them; both given and different is a config error (every chunk would be rejected).
+  const std::string task_name = config.Get<std::string>("task.name", "");
+  uint32_t task_obs = 0, task_act = 0;
+  if (!task_name.empty()) {
+    const std::unique_ptr<envs::Env> env = envs::MakeEnv(task_name, config.Section("task"));
+    task_obs = static_cast<uint32_t>(env->spec().obs_dim);
+    task_act = static_cast<uint32_t>(env->spec().act_dim);
+  }
+  auto dim = [&](const char* key, uint32_t from_task) {
+    if (!r.Has(key)) {
+      if (from_task == 0) {
+        throw Error(ErrorCode::kConfig, config.source() + ": field 'replay." + key +
+                                            "': required when 'task.name' is not set");
+      }
+      return from_task;
+    }
+    const uint32_t v = r.Get<uint32_t>(key);
+    if (from_task != 0 && v != from_task) {
+      throw Error(ErrorCode::kConfig, config.source() + ": field 'replay." + key + "': " +
+                                          std::to_string(v) + " disagrees with task '" +
+                                          task_name + "' (" + std::to_string(from_task) + ")");
+    }
+    return v;
+  };
+  c.obs_dim = dim("obs_dim", task_obs);
+  c.act_dim = dim("act_dim", task_act);
+  c.task = r.Get<std::string>("task", task_name);
+  // Demonstrations: the run's demos.path, replay.demos overriding it.
+  c.demos_path = r.Get<std::string>("demos", config.Get<std::string>("demos.path", ""));
+  // Checkpoint: <run.dir>/checkpoints/replay.ckpt (run.dir defaults to runs/<run.name>);
+  // replay.checkpoint.path overrides it, and an explicit "" turns checkpoints off.
+  if (r.Has("checkpoint.path")) {
+    c.checkpoint_path = r.Get<std::string>("checkpoint.path");
+  } else {
+    const std::string run_name = config.Get<std::string>("run.name", "");
+    const std::string run_dir =
+        config.Get<std::string>("run.dir", run_name.empty() ? "" : "runs/" + run_name);
+    if (!run_dir.empty()) c.checkpoint_path = run_dir + "/checkpoints/replay.ckpt";
+  }
   c.insert_timeout = milliseconds(r.Get<int64_t>("insert_timeout_ms", 200));
   c.max_request_wait = milliseconds(r.Get<int64_t>("max_request_wait_ms", 1000));
-  c.checkpoint_path = r.Get<std::string>("checkpoint.path", "");
   c.checkpoint_every_s = r.Get<double>("checkpoint.every_s", 300.0);
   for (const char* name : {"prioritized", "uniform"}) {
     const std::string key = std::string("tables.") + name;
@@ -162,6 +199,13 @@ void ReplayService::WriteCheckpointNow() {
   std::vector<TableState> states;
   for (auto& t : tables_) states.push_back(t->Checkpoint());  // each locks only to copy
   const auto start = std::chrono::steady_clock::now();
+  const std::filesystem::path parent = std::filesystem::path(config_.checkpoint_path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  if (ec) {
+    throw Error(ErrorCode::kIo, "replay checkpoint: cannot create " + parent.string() + ": " +
+                                    ec.message());
+  }
   WriteCheckpoint(config_.checkpoint_path, states);
   spdlog::info("checkpoint written to {} in {:.3f} s", config_.checkpoint_path,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

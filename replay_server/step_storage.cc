@@ -232,7 +232,13 @@ AppendResult StepStorage::Append(const ChunkView& c) {
     if (c.step_flags[t - 1] & step_flags::kEnd) {
       streams_.erase(stream_id);
     } else {
-      streams_[stream_id] = StreamState{c.episode_id, next_key_ - 1};
+      // episode_id is the episode of the chunk's first step; the actor counts one more per
+      // episode end, so the last step belongs to episode_id + (ends before it).
+      uint64_t last_episode = c.episode_id;
+      for (size_t i = 0; i + 1 < t; ++i) {
+        if (c.step_flags[i] & step_flags::kEnd) ++last_episode;
+      }
+      streams_[stream_id] = StreamState{last_episode, next_key_ - 1};
     }
     if (streams_.size() > 4096) {
       std::erase_if(streams_, [this](const auto& kv) { return !Contains(kv.second.last_key); });

@@ -6,3 +6,17 @@ foreach(name sum_tree min_tree prioritized_selector uniform_selector beta_schedu
 endforeach()
 apprentice_test(replay_service_test SOURCES replay_service_test.cc DEPS apprentice_replay_service
   LABELS unit TIMEOUT 60)
+
+# Across processes: the real server, a fake actor and a fake learner over loopback DDS.
+apprentice_executable(replay_fake_actor SOURCES replay_fake_actor.cc DEPS apprentice_dds CLI11::CLI11)
+apprentice_executable(replay_fake_learner SOURCES replay_fake_learner.cc DEPS apprentice_dds CLI11::CLI11)
+apprentice_test(replay_process_test SOURCES replay_process_test.cc
+  DEPS apprentice_dds apprentice_demos LABELS integration TIMEOUT 120)
+target_compile_definitions(replay_process_test PRIVATE
+  APPRENTICE_REPLAY_SERVER="$<TARGET_FILE:apprentice-replay-server>"
+  APPRENTICE_FAKE_ACTOR="$<TARGET_FILE:replay_fake_actor>"
+  APPRENTICE_FAKE_LEARNER="$<TARGET_FILE:replay_fake_learner>")
+add_dependencies(replay_process_test apprentice-replay-server replay_fake_actor replay_fake_learner)
+
+# Peers of scripts/bench/replay.sh (publisher, learner, stats watcher).
+apprentice_executable(replay_bench_peer SOURCES replay_bench_peer.cc DEPS apprentice_dds CLI11::CLI11)

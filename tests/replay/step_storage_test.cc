@@ -98,6 +98,24 @@ TEST(StepStorageTest, LinkedChunksFormOneEpisode) {
   EXPECT_EQ(q2.obs[2 * 3], 5.0f);
 }
 
+// A chunk that holds an episode end carries the episode id of its first step; the actor counts
+// one episode per end, so the next chunk (id + 1) continues the chunk's last episode.
+TEST(StepStorageTest, LinksAfterAnEpisodeEndInsideTheChunk) {
+  StepStorage s(Layout(100));
+  auto a = MakeChunk(2, 1, 8, 0, true, {{2, step_flags::kTerminated}});  // episodes 7 | 8
+  auto b = MakeChunk(2, 1, 5, 8, false);
+  a.episode_id = 7;
+  b.episode_id = 8;
+  s.Append(a.view());
+  EXPECT_TRUE(s.Append(b.view()).linked);
+  Seq q(6);
+  EXPECT_EQ(s.ReadSequence(4, 6, q.out()), 6u);  // 4 .. 7 | 8, 9
+  EXPECT_EQ(q.obs[2 * 6], 10.0f);
+  auto stale = MakeChunk(2, 1, 5, 13, false);
+  stale.episode_id = 7;  // the episode that already ended
+  EXPECT_FALSE(s.Append(stale.view()).linked);
+}
+
 TEST(StepStorageTest, ChunksAreNotLinkedAcrossEpisodesOrMismatches) {
   StepStorage s(Layout(100));
   auto a = MakeChunk(2, 1, 5, 0);
