@@ -10,11 +10,12 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-5}
 chunk=${2:-128}
-inflight=${3:-4}
+inflight=${3:-1}
 capacity=1000000
-cmake --build build -j2 --target apprentice-replay-server replay_bench_peer >/dev/null
+build=${APPRENTICE_BUILD_DIR:-build}  # bench.sh builds in build/; override to iterate elsewhere
+cmake --build "$build" -j2 --target apprentice-replay-server replay_bench_peer >/dev/null
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/deploy/cyclonedds-loopback.xml}
-bin=build/bin
+bin=$build/bin
 run="bench-replay-$$"
 tmp=$(mktemp -d)
 server=""

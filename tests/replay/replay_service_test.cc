@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "core/common/error.h"
 #include "core/dds/reader.h"
 #include "core/dds/sequence.h"
 #include "core/dds/writer.h"
@@ -160,6 +161,51 @@ TEST_F(ReplayServiceTest, ActorToLearnerRoundTrip) {
   service.Stop();
   // After Stop a pending request cannot be answered: the service is gone. Checkpoint still works.
   EXPECT_GE(service.replies_sent(), 3u);
+}
+
+// The shared config schema (configs/README.md): task.name is enough.
+TEST(ReplayServiceConfigTest, DefaultsFromTheSharedSchema) {
+  Config c = Config::FromString("run: {name: r1}\ntask: {name: hopper}\ndemos: {path: d.h5}\n",
+                                "test.yaml");
+  ReplayServiceConfig r = ReplayServiceConfigFrom(c);
+  EXPECT_EQ(r.obs_dim, 11u);
+  EXPECT_EQ(r.act_dim, 3u);
+  EXPECT_EQ(r.task, "hopper");
+  EXPECT_EQ(r.demos_path, "d.h5");
+  EXPECT_EQ(r.checkpoint_path, "runs/r1/checkpoints/replay.ckpt");
+  ASSERT_EQ(r.tables.size(), 1u);
+  EXPECT_EQ(r.tables[0].obs_dim, 11u);
+  EXPECT_EQ(r.tables[0].act_dim, 3u);
+
+  c.ApplyOverride("run.dir=/tmp/x");
+  c.ApplyOverride("replay.demos=other.h5");
+  c.ApplyOverride("task.name=walker2d");
+  r = ReplayServiceConfigFrom(c);
+  EXPECT_EQ(r.obs_dim, 17u);
+  EXPECT_EQ(r.act_dim, 6u);
+  EXPECT_EQ(r.demos_path, "other.h5");
+  EXPECT_EQ(r.checkpoint_path, "/tmp/x/checkpoints/replay.ckpt");
+  c.ApplyOverride("replay.checkpoint.path=\"\"");
+  EXPECT_EQ(ReplayServiceConfigFrom(c).checkpoint_path, "");
+  c.ApplyOverride("replay.checkpoint.path=a/b.ckpt");
+  EXPECT_EQ(ReplayServiceConfigFrom(c).checkpoint_path, "a/b.ckpt");
+}
+
+TEST(ReplayServiceConfigTest, ExplicitDimsWithoutTaskAndMismatchIsAnError) {
+  Config c = Config::FromString("replay: {obs_dim: 2, act_dim: 1}\n", "test.yaml");
+  ReplayServiceConfig r = ReplayServiceConfigFrom(c);
+  EXPECT_EQ(r.obs_dim, 2u);
+  EXPECT_EQ(r.demos_path, "");
+  EXPECT_EQ(r.checkpoint_path, "");  // no run.name, no run.dir: no checkpoints
+  EXPECT_THROW(ReplayServiceConfigFrom(Config::FromString("replay: {}\n", "t.yaml")), Error);
+  Config bad = Config::FromString("task: {name: hopper}\nreplay: {obs_dim: 12}\n", "t.yaml");
+  try {
+    ReplayServiceConfigFrom(bad);
+    FAIL() << "mismatch accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    EXPECT_NE(std::string(e.what()).find("replay.obs_dim"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
