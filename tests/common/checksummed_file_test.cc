@@ -1,0 +1,72 @@
+#include "core/common/checksummed_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/common/error.h"
+#include "tests/common/subprocess.h"
+
+namespace apprentice {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string TempPath(const char* name) {
+  fs::path dir = fs::temp_directory_path() / apprentice::testing::UniqueRunId("ckfile");
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+ErrorCode CodeOf(const std::string& path) {
+  try {
+    ReadChecksummedFile(path, "APTEST01", 3);
+  } catch (const Error& e) {
+    return e.code();
+  }
+  return ErrorCode::kInternal;
+}
+
+TEST(ChecksummedFileTest, RoundTripAndEveryKindOfDamage) {
+  const std::string path = TempPath("x.bin");
+  PayloadWriter w;
+  w.Put<uint64_t>(42);
+  w.PutBytes("layout text");
+  w.PutVector(std::vector<float>{1, 2, 3});
+  WriteChecksummedFile(path, "APTEST01", 3, w.str());
+  const std::string payload = ReadChecksummedFile(path, "APTEST01", 3);
+  PayloadReader r(payload, path);
+  EXPECT_EQ(r.Get<uint64_t>(), 42u);
+  EXPECT_EQ(r.GetBytes(), "layout text");
+  std::vector<float> v;
+  r.GetVector(v);
+  EXPECT_EQ(v, (std::vector<float>{1, 2, 3}));
+  EXPECT_TRUE(r.done());
+  EXPECT_THROW(r.Get<uint32_t>(), Error);  // past the end: corrupt, not undefined behaviour
+
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto write = [&](const std::string& b) { std::ofstream(path, std::ios::binary | std::ios::trunc) << b; };
+  std::string flipped = bytes;
+  flipped[30] ^= 0x40;
+  write(flipped);
+  EXPECT_EQ(CodeOf(path), ErrorCode::kCorrupt);
+  write(bytes.substr(0, bytes.size() - 5));
+  EXPECT_EQ(CodeOf(path), ErrorCode::kCorrupt);
+  write("APWRONG1" + bytes.substr(8));
+  EXPECT_EQ(CodeOf(path), ErrorCode::kCorrupt);
+  write(bytes);
+  EXPECT_THROW(ReadChecksummedFile(path, "APTEST01", 4), Error);  // other format version
+  EXPECT_EQ(CodeOf(path + ".missing"), ErrorCode::kIo);
+  // No temporary file is left behind.
+  int files = 0;
+  for (auto& e : fs::directory_iterator(fs::path(path).parent_path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+}
+
+}  // namespace
+}  // namespace apprentice
