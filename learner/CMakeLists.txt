@@ -1,0 +1,15 @@
+# The learner: common infrastructure (sampling with prefetch, weights and stats publication,
+# checkpoint files), the off-policy actor–critic family in ddpgfd/, and the thin process main.
+apprentice_library(apprentice_learner
+  SOURCES
+    checkpoint_file.cc
+    sample_client.cc
+    weights_publisher.cc
+    learner_stats.cc
+    ddpgfd/settings.cc
+    ddpgfd/targets.cc
+    ddpgfd/agent.cc
+    ddpgfd/ddpgfd_learner.cc
+    learner.cc
+  DEPS apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds Threads::Threads)
+apprentice_executable(apprentice-learner SOURCES main.cc DEPS apprentice_learner CLI11::CLI11)

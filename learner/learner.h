@@ -1,0 +1,26 @@
+// The learner process's entry point shared by every algorithm: RunLearner() reads `algorithm`
+// and hands the run to that algorithm's loop. Off-policy actor–critic (ddpgfd, ddpg, td3) lives in
+// learner/ddpgfd/; the on-policy POfD learners (pofd-ppo, pofd-trpo, ppo, trpo, gail, bc) plug in
+// here from learner/pofd/ with the same signature. Common parts every loop uses: sample_client
+// (replay sampling with prefetch), weights_publisher, learner_stats, checkpoint_file.
+#pragma once
+
+#include <string>
+
+#include "core/common/config.h"
+#include "core/dds/node.h"
+
+namespace apprentice::learner {
+
+struct LearnerOptions {
+  bool resume = false;  // continue from the checkpoint (weights, optimisers, counters, version)
+};
+
+// Runs until SIGINT/SIGTERM, a STOP command or learner.max_updates; checkpoints on the way out.
+// Throws apprentice::Error (kConfig for an algorithm no learner implements).
+void RunLearner(dds::Node& node, const Config& config, const LearnerOptions& options);
+
+// Whether RunLearner has a learner for this algorithm.
+bool HasLearnerFor(const std::string& algorithm);
+
+}  // namespace apprentice::learner

@@ -1,0 +1,222 @@
+#include "learner/sample_client.h"
+
+#include <algorithm>
+
+#include <spdlog/spdlog.h>
+
+#include "core/common/error.h"
+#include "core/dds/reader.h"
+#include "core/dds/sequence.h"
+#include "core/dds/validation.h"
+#include "core/dds/writer.h"
+
+namespace apprentice::learner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <typename Seq, typename T>
+void CopyInto(const Seq& seq, std::vector<T>& out) {
+  const auto view = dds::View(seq);
+  out.assign(view.begin(), view.end());
+}
+
+void CopyReply(const dds::SampleReply& r, replay::SampleBatch& b) {
+  b.batch_size = r.batch_size;
+  b.sequence_length = r.sequence_length;
+  b.obs_dim = r.obs_dim;
+  b.act_dim = r.act_dim;
+  CopyInto(r.keys, b.keys);
+  CopyInto(r.probabilities, b.probabilities);
+  CopyInto(r.importance_weights, b.importance_weights);
+  CopyInto(r.is_demo, b.is_demo);
+  CopyInto(r.lengths, b.lengths);
+  CopyInto(r.policy_versions, b.policy_versions);
+  CopyInto(r.observations, b.observations);
+  CopyInto(r.actions, b.actions);
+  CopyInto(r.rewards, b.rewards);
+  CopyInto(r.dense_rewards, b.dense_rewards);
+  CopyInto(r.behaviour_log_probs, b.behaviour_log_probs);
+  CopyInto(r.step_flags, b.step_flags);
+}
+
+}  // namespace
+
+const char* NextStatusName(NextStatus status) {
+  switch (status) {
+    case NextStatus::kOk: return "ok";
+    case NextStatus::kTimeout: return "timeout";
+    case NextStatus::kBadRequest: return "bad request";
+    case NextStatus::kClosed: return "closed";
+  }
+  return "?";
+}
+
+SampleClient::SampleClient(dds::Node& node, SampleClientOptions options, SampleSpec spec)
+    : node_(node), options_(options), spec_(std::move(spec)) {
+  if (options_.prefetch < 1 || options_.prefetch > 8)
+    throw Error(ErrorCode::kInvalidArgument, "sample client: prefetch must be in [1, 8]");
+  // Request ids start from the clock so a restarted learner's ids never collide with replies
+  // still addressed to its previous incarnation.
+  next_request_id_ = static_cast<uint64_t>(dds::NowNs());
+  thread_ = std::thread([this] { Loop(); });
+}
+
+SampleClient::~SampleClient() { Close(); }
+
+void SampleClient::Close() {
+  closed_ = true;
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+SampleClientCounters SampleClient::counters() const {
+  std::lock_guard lock(mu_);
+  return counters_;
+}
+
+double SampleClient::wait_seconds() const {
+  std::lock_guard lock(mu_);
+  return wait_s_;
+}
+
+SampleSpec SampleClient::spec() const {
+  std::lock_guard lock(mu_);
+  return spec_;
+}
+
+void SampleClient::Reconfigure(const SampleSpec& spec) {
+  std::lock_guard lock(mu_);
+  spec_ = spec;
+  ++generation_;
+  in_flight_.clear();  // their replies will be ignored
+  while (!ready_.empty()) {
+    free_.push_back(std::move(ready_.front()));
+    ready_.pop_front();
+  }
+  bad_request_.clear();
+}
+
+NextStatus SampleClient::Next(replay::SampleBatch* out, std::chrono::milliseconds timeout,
+                              std::string* message) {
+  const auto start = Clock::now();
+  std::unique_lock lock(mu_);
+  cv_.wait_for(lock, timeout, [&] { return closed_ || !ready_.empty() || !bad_request_.empty(); });
+  wait_s_ += std::chrono::duration<double>(Clock::now() - start).count();
+  if (!ready_.empty()) {
+    std::swap(*out, ready_.front());
+    free_.push_back(std::move(ready_.front()));
+    ready_.pop_front();
+    cv_.notify_all();  // a slot is free: the loop may send the next request
+    return NextStatus::kOk;
+  }
+  if (!bad_request_.empty()) {
+    if (message != nullptr) *message = bad_request_;
+    return NextStatus::kBadRequest;
+  }
+  return closed_ ? NextStatus::kClosed : NextStatus::kTimeout;
+}
+
+void SampleClient::Loop() {
+  dds::Writer<dds::SampleRequest> writer(node_);
+  dds::Reader<dds::SampleReply> reader(node_);
+  dds::ValidationLimits limits;
+  limits.obs_dim = options_.obs_dim;
+  limits.act_dim = options_.act_dim;
+  dds::Validator<dds::SampleReply> validator(node_.run_id(), limits, nullptr);
+  const std::string me = node_.sender_id();
+  while (!closed_) {
+    // 1. Give up on requests whose replies are overdue; send requests for free slots.
+    {
+      std::unique_lock lock(mu_);
+      const auto now = Clock::now();
+      for (auto it = in_flight_.begin(); it != in_flight_.end();) {
+        if (now >= it->second.deadline) {
+          ++counters_.lost;
+          it = in_flight_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+      const bool server_there = writer.MatchedReaders() > 0;
+      while (server_there && bad_request_.empty() &&
+             static_cast<int>(in_flight_.size() + ready_.size()) < options_.prefetch) {
+        dds::SampleRequest req{};
+        req.request_id = next_request_id_++;
+        dds::SetString(req.table, spec_.table);
+        req.batch_size = spec_.batch_size;
+        req.sequence_length = spec_.sequence_length;
+        req.timeout_ms = spec_.timeout_ms;
+        req.min_demo_fraction = spec_.min_demo_fraction;
+        in_flight_[req.request_id] =
+            InFlight{generation_, now + std::chrono::milliseconds(spec_.timeout_ms) + options_.reply_grace};
+        ++counters_.requests;
+        lock.unlock();  // a write may block on flow control: never under the lock
+        const dds::WriteResult wr = writer.Write(req);
+        lock.lock();
+        if (wr != dds::WriteResult::kOk) {
+          in_flight_.erase(req.request_id);
+          break;
+        }
+      }
+    }
+    // 2. Take replies addressed to us.
+    if (!reader.Wait(std::chrono::milliseconds(20))) continue;
+    bool backoff = false;
+    reader.Take([&](const dds::SampleReply& r) {
+      if (dds::GetString(r.requester_id) != me) return;
+      if (!validator.Accept(r)) {
+        std::lock_guard lock(mu_);
+        ++counters_.rejected;
+        in_flight_.erase(r.request_id);  // re-requested on the next pass
+        if (validator.last_rejection())
+          spdlog::warn("rejected a sample reply: {}", validator.last_rejection()->detail);
+        return;
+      }
+      std::unique_lock lock(mu_);
+      const auto it = in_flight_.find(r.request_id);
+      if (it == in_flight_.end() || it->second.generation != generation_) {
+        ++counters_.ignored;
+        return;
+      }
+      in_flight_.erase(it);
+      switch (r.status) {
+        case apprentice_msg_SAMPLE_OK: {
+          replay::SampleBatch batch;
+          if (!free_.empty()) {
+            batch = std::move(free_.front());
+            free_.pop_front();
+          }
+          const uint64_t generation = generation_;
+          lock.unlock();  // the copy (hundreds of kB) runs outside the lock
+          CopyReply(r, batch);
+          lock.lock();
+          if (generation != generation_) {  // reconfigured meanwhile
+            ++counters_.ignored;
+            free_.push_back(std::move(batch));
+            break;
+          }
+          ++counters_.ok;
+          ready_.push_back(std::move(batch));
+          cv_.notify_all();
+          break;
+        }
+        case apprentice_msg_SAMPLE_NOT_READY:
+          ++counters_.not_ready;
+          break;
+        case apprentice_msg_SAMPLE_SHUTTING_DOWN:
+          ++counters_.shutting_down;
+          backoff = true;  // the server answers at once while it stops: do not spin
+          break;
+        default:
+          bad_request_ = std::string(dds::GetString(r.message));
+          if (bad_request_.empty()) bad_request_ = "bad sample request";
+          cv_.notify_all();
+          break;
+      }
+    });
+    if (backoff) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+}  // namespace apprentice::learner

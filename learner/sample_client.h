@@ -1,0 +1,107 @@
+// The learner's side of the replay server's sampling protocol (proto/sampling.idl):
+// SampleRequest out, SampleReply back, with PREFETCH so the training thread rarely waits on the
+// network.
+//
+// A background thread keeps up to `prefetch` requests outstanding (in flight or answered and
+// waiting to be taken). Each request carries a request id; replies addressed to another
+// requester, to an old request or to a request of an earlier spec are ignored. A NOT_READY reply
+// (the rate limiter or an empty table) frees the slot and the request is sent again; a request
+// whose reply does not come within timeout_ms + reply_grace is given up as lost and sent again
+// (the server may have restarted or not have been discovered yet). No request is sent while the
+// request topic has no matched reader. BAD_REQUEST is sticky: Next() reports it with the
+// server's message, because the same request would fail again.
+//
+// Thread-safety: Next(), Reconfigure(), Close() and the accessors may be called from any one
+// consumer thread; the background thread owns the DDS reader and request writer.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "core/dds/node.h"
+#include "replay_server/sample_batch.h"
+
+namespace apprentice::learner {
+
+struct SampleSpec {
+  std::string table = "prioritized";
+  uint32_t batch_size = 256;
+  uint32_t sequence_length = 2;  // n + 1 observation rows
+  float min_demo_fraction = 0.0f;
+  uint32_t timeout_ms = 1000;    // how long the server may hold the request
+};
+
+struct SampleClientOptions {
+  uint32_t obs_dim = 0;          // replies of other dimensions are rejected
+  uint32_t act_dim = 0;
+  int prefetch = 2;              // outstanding requests, 1..8
+  std::chrono::milliseconds reply_grace{2000};
+};
+
+struct SampleClientCounters {
+  uint64_t requests = 0;   // requests written
+  uint64_t ok = 0;         // batches received
+  uint64_t not_ready = 0;  // NOT_READY replies (rate limiter, table filling)
+  uint64_t lost = 0;       // requests given up after timeout_ms + grace
+  uint64_t ignored = 0;    // replies to unknown or superseded requests
+  uint64_t rejected = 0;   // malformed replies (validation)
+  uint64_t shutting_down = 0;
+};
+
+enum class NextStatus { kOk, kTimeout, kBadRequest, kClosed };
+
+class SampleClient {
+ public:
+  SampleClient(dds::Node& node, SampleClientOptions options, SampleSpec spec);
+  ~SampleClient();
+  SampleClient(const SampleClient&) = delete;
+  SampleClient& operator=(const SampleClient&) = delete;
+
+  // Waits up to timeout for the next batch and swaps it into *out (out's old buffers are
+  // recycled). kBadRequest leaves the server's message in *message.
+  NextStatus Next(replay::SampleBatch* out, std::chrono::milliseconds timeout,
+                  std::string* message = nullptr);
+  // Later requests follow spec; batches and requests of the old spec are dropped.
+  void Reconfigure(const SampleSpec& spec);
+  // Stops the background thread; Next() then returns kClosed. Idempotent.
+  void Close();
+
+  SampleClientCounters counters() const;
+  // Total seconds Next() spent waiting for a batch (for the sample wait fraction).
+  double wait_seconds() const;
+  SampleSpec spec() const;
+
+ private:
+  struct InFlight {
+    uint64_t generation;
+    std::chrono::steady_clock::time_point deadline;
+  };
+  void Loop();
+
+  dds::Node& node_;
+  SampleClientOptions options_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  SampleSpec spec_;
+  uint64_t generation_ = 0;
+  std::map<uint64_t, InFlight> in_flight_;  // request id → request
+  std::deque<replay::SampleBatch> ready_;
+  std::deque<replay::SampleBatch> free_;
+  std::string bad_request_;
+  SampleClientCounters counters_;
+  double wait_s_ = 0;
+  uint64_t next_request_id_ = 1;
+  std::atomic<bool> closed_{false};
+  std::thread thread_;
+};
+
+const char* NextStatusName(NextStatus status);
+
+}  // namespace apprentice::learner

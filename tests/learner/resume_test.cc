@@ -1,0 +1,135 @@
+// apprentice-learner as a process: exit codes, checkpoint on SIGTERM, --resume continuing the
+// policy version and the counters, and a corrupt checkpoint refused. The replay server runs
+// with a demonstration file so the learner can (pre)train without actors.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "core/demos/writer.h"
+#include "core/dds/node.h"
+#include "core/dds/reader.h"
+#include "learner/checkpoint_file.h"
+#include "tests/learner/cluster.h"
+
+namespace apprentice::learner {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Cluster;
+
+std::string WriteRandomDemos(const std::filesystem::path& dir) {
+  demos::DemoDataset d;
+  d.task = "inverted-pendulum";
+  d.obs_dim = 4;
+  d.act_dim = 1;
+  std::mt19937 rng(1);
+  std::normal_distribution<float> normal(0, 0.1f);
+  for (int i = 0; i < 400; ++i) {
+    for (int k = 0; k < 4; ++k) d.observations.push_back(normal(rng));
+    for (int k = 0; k < 4; ++k) d.next_observations.push_back(normal(rng));
+    d.actions.push_back(normal(rng));
+    d.rewards.push_back(1);
+    d.terminals.push_back(i % 100 == 99);
+    d.timeouts.push_back(0);
+  }
+  const std::string path = (dir / "demos.h5").string();
+  demos::WriteDataset(path, d);
+  return path;
+}
+
+std::string Config(const std::string& demos) {
+  return "task: {name: inverted-pendulum}\nalgorithm: ddpgfd\npolicy: {hidden: [32, 32]}\n"
+         "replay:\n  obs_dim: 4\n  act_dim: 1\n  demos: " + demos + "\n"
+         "  max_request_wait_ms: 300\n"
+         "  tables: {prioritized: {capacity: 10000, min_size_to_sample: 100, max_sequence_length: 11}}\n"
+         "learner:\n  batch_size: 32\n  n_step: 5\n  critic: {hidden: [32, 32]}\n"
+         "  pretrain: {steps: 100000000, actor: true}\n  publish_every: 20\n  checkpoint: {every_s: 0}\n";
+}
+
+struct Seen {
+  uint64_t max_version = 0, min_version = UINT64_MAX;
+  uint64_t updates_at_min_version = 0;
+};
+
+void Collect(dds::Reader<dds::PolicyWeights>& r, Seen& s) {
+  r.Take([&](const dds::PolicyWeights& w) {
+    s.max_version = std::max(s.max_version, w.version);
+    if (w.version < s.min_version) {
+      s.min_version = w.version;
+      s.updates_at_min_version = w.learner_updates;
+    }
+  });
+}
+
+TEST(LearnerProcess, HelpAndConfigErrorsGiveTheirExitCodes) {
+  apprentice::testing::ChildProcess help(APPRENTICE_LEARNER_BIN, {"--help"});
+  EXPECT_EQ(help.Wait(10s), 0);
+  Cluster c("learner-bad", "task: {name: inverted-pendulum}\nalgorithm: sarsa\n");
+  c.Start("learner", APPRENTICE_LEARNER_BIN, {});
+  EXPECT_EQ(c.child("learner").Wait(20s), 2) << c.Logs();
+  apprentice::testing::ChildProcess no_config(APPRENTICE_LEARNER_BIN, {"--run", "x"});
+  EXPECT_EQ(no_config.Wait(10s), 2);
+}
+
+TEST(LearnerProcess, ResumeContinuesPolicyVersionAndCounters) {
+  Cluster c("learner-resume", "");
+  c.Keep();
+  const std::string demos = WriteRandomDemos(c.dir());
+  std::ofstream(c.config(), std::ios::app) << Config(demos);
+  dds::Node node({0, c.run(), "test-observer"});
+  dds::Reader<dds::PolicyWeights> weights(node);
+  c.Start("replay", APPRENTICE_REPLAY_BIN, {});
+  c.Start("learner", APPRENTICE_LEARNER_BIN, {});
+  Seen first;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (first.max_version < 5 && std::chrono::steady_clock::now() < deadline) {
+    weights.Wait(200ms);
+    Collect(weights, first);
+  }
+  ASSERT_GE(first.max_version, 5u) << c.Logs();
+  ASSERT_EQ(c.Stop("learner"), 0) << c.Logs();
+  const std::string ckpt = (c.dir() / "checkpoints" / "learner.ckpt").string();
+  const CheckpointReader r1 = CheckpointReader::ReadFrom(ckpt);
+  const uint64_t v1 = r1.GetU64("learner.policy_version");
+  const uint64_t u1 = r1.GetU64("agent.updates");
+  EXPECT_EQ(r1.GetU64("learner.pretrain_updates"), u1);  // still pretraining
+  EXPECT_GE(v1, first.max_version);
+  EXPECT_GE(u1, 5u * 20);
+
+  // Resumed: the first publication is version v1 + 1, made before any new update.
+  weights.Take([](const dds::PolicyWeights&) {});
+  c.Start("learner-resumed", APPRENTICE_LEARNER_BIN, {"--resume", "--set", "learner.publish_every=100000000"});
+  Seen second;
+  const auto deadline2 = std::chrono::steady_clock::now() + 60s;
+  while (second.max_version == 0 && std::chrono::steady_clock::now() < deadline2) {
+    weights.Wait(200ms);
+    Collect(weights, second);
+  }
+  ASSERT_EQ(second.min_version, v1 + 1) << c.Logs();
+  EXPECT_EQ(second.updates_at_min_version, u1);
+  std::this_thread::sleep_for(2s);  // some more pretraining
+  ASSERT_EQ(c.Stop("learner-resumed"), 0) << c.Logs();
+  const CheckpointReader r2 = CheckpointReader::ReadFrom(ckpt);
+  EXPECT_EQ(r2.GetU64("learner.policy_version"), v1 + 2);  // the resume publication and the exit one
+  EXPECT_GT(r2.GetU64("agent.updates"), u1);
+  EXPECT_EQ(r2.GetU64("learner.pretrain_updates"), r2.GetU64("agent.updates"));
+
+  // A corrupted checkpoint is refused (exit 1), never loaded.
+  std::vector<char> bytes;
+  {
+    std::ifstream in(ckpt, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  bytes[bytes.size() / 2] ^= 0x01;
+  std::ofstream(ckpt, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  c.Start("learner-corrupt", APPRENTICE_LEARNER_BIN, {"--resume"});
+  EXPECT_EQ(c.child("learner-corrupt").Wait(30s), 1) << c.Logs();
+  EXPECT_NE(testing::ReadText(c.Log("learner-corrupt")).find("checksum"), std::string::npos);
+  c.StopAll();
+  std::filesystem::remove_all(c.dir());
+}
+
+}  // namespace
+}  // namespace apprentice::learner
