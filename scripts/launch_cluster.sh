@@ -1,0 +1,225 @@
+#!/usr/bin/env bash
+# Starts an apprentice cluster on this machine: replay server, discriminator (POfD/GAIL only),
+# learner, an evaluator and A actor processes per core (pinned), from one config file.
+# Logs, stats and checkpoints go under runs/<name>/. Ctrl-C (or the step/time budget) stops
+# everything cleanly after a checkpoint; a crashed actor is restarted.
+#
+#   scripts/launch_cluster.sh                       the default job (see DEFAULT_CONFIG below)
+#   scripts/launch_cluster.sh --config configs/hopper-sparse3-ddpgfd.yaml --actors-per-core 2
+#   scripts/launch_cluster.sh --resume runs/hopper-sparse3-ddpgfd
+#   scripts/launch_cluster.sh --hosts deploy/hosts.example --config ...   actors on other hosts too
+#
+# Options:
+#   --config FILE          experiment config (default: DEFAULT_CONFIG)
+#   --name NAME            run name (default: run.name of the config)
+#   --actors-per-core A    actor processes per core (default 1)
+#   --cores N              cores to use for actors (default: all, nproc)
+#   --steps N              stop after N env steps (default: budget.env_steps of the config)
+#   --seconds S            stop after S seconds (default: budget.wall_s of the config)
+#   --set key=value        config override (repeatable)
+#   --resume DIR           continue runs/<name> from its checkpoints
+#   --hosts FILE           also start actors on remote hosts over ssh (deploy/README.md)
+#   --quiet                no live progress lines
+# Exit codes: 0 finished (budget reached or Ctrl-C, after a clean stop); 1 a component failed
+# to start or the run failed; 2 usage.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+DEFAULT_CONFIG=configs/default.yaml
+
+usage() { sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; }
+config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0
+overrides=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --config) config=$2; shift 2 ;;
+    --name) name=$2; shift 2 ;;
+    --actors-per-core) actors_per_core=$2; shift 2 ;;
+    --cores) cores=$2; shift 2 ;;
+    --steps) steps=$2; shift 2 ;;
+    --seconds) seconds=$2; shift 2 ;;
+    --set) overrides+=("$2"); shift 2 ;;
+    --resume) resume=$2; shift 2 ;;
+    --hosts) hosts=$2; shift 2 ;;
+    --quiet) quiet=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "launch_cluster.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[[ "$actors_per_core" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --actors-per-core must be a positive integer" >&2; exit 2; }
+[[ "$cores" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --cores must be a positive integer" >&2; exit 2; }
+
+scripts/setup.sh || { echo "launch_cluster.sh: setup failed" >&2; exit 1; }
+export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$ROOT/deploy/cyclonedds-loopback.xml}
+BIN=$ROOT/build/bin
+
+# A YAML scalar of the config (top-level "a.b" keys only; enough for run.name, budget.*).
+yaml_get() {  # file key default
+  awk -v key="$2" -v def="$3" '
+    BEGIN { split(key, k, "."); found = def }
+    /^[^ #][^:]*:/ { section = $1; sub(":", "", section); if (section == k[1] && length(k) == 1) { v = $0; sub(/^[^:]*:[ ]*/, "", v); sub(/[ ]*#.*/, "", v); found = v } }
+    /^[ ]+[^ #][^:]*:/ { if (section == k[1] && length(k) == 2) { s = $1; sub(":", "", s); if (s == k[2]) { v = $0; sub(/^[^:]*:[ ]*/, "", v); sub(/[ ]*#.*/, "", v); found = v } } }
+    END { print found }' "$1"
+}
+# "run: {name: x, seed: 1}" style flow mappings are read too.
+flow_get() {  # file section key default
+  local v
+  v=$(grep -E "^$2:[[:space:]]*\{" "$1" | sed -nE "s/.*[{,][[:space:]]*$3:[[:space:]]*([^,}]+).*/\1/p" | head -n1)
+  echo "${v:-$4}"
+}
+get() {  # file section key default
+  local v
+  v=$(flow_get "$1" "$2" "$3" "")
+  [ -n "$v" ] || v=$(yaml_get "$1" "$2.$3" "$4")
+  echo "$v"
+}
+
+if [ -n "$resume" ]; then
+  [ -f "$resume/config.yaml" ] || { echo "launch_cluster.sh: $resume/config.yaml not found: nothing to resume" >&2; exit 2; }
+  run_dir=$resume
+  config=$resume/config.yaml
+  name=$(get "$config" run name "")
+else
+  [ -f "$config" ] || { echo "launch_cluster.sh: config file '$config' not found" >&2; exit 2; }
+  [ -n "$name" ] || name=$(get "$config" run name "")
+  [ -n "$name" ] || { echo "launch_cluster.sh: $config: field 'run.name' missing (or give --name)" >&2; exit 2; }
+  run_dir=runs/$name
+  mkdir -p "$run_dir"
+  cp "$config" "$run_dir/config.yaml"
+  config=$run_dir/config.yaml
+fi
+mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
+algorithm=$(yaml_get "$config" algorithm ddpgfd)
+[ -n "$steps" ] || steps=$(get "$config" budget env_steps 0)
+[ -n "$seconds" ] || seconds=$(get "$config" budget wall_s 0)
+common=(--config "$config" --set "run.name=$name" --set "run.dir=$run_dir")
+for o in "${overrides[@]}"; do common+=(--set "$o"); done
+resume_flag=()
+[ -n "$resume" ] && resume_flag=(--resume)
+
+declare -A pids roles logs
+stopping=0
+start() {  # key role log command...
+  local key=$1 role=$2 log=$3; shift 3
+  "$@" >>"$log" 2>&1 &
+  pids[$key]=$!
+  roles[$key]=$role
+  logs[$key]=$log
+}
+alive() { kill -0 "${pids[$1]}" 2>/dev/null; }
+check_started() {  # key: fail the launch if the component died at start
+  sleep "${2:-1}"
+  if ! alive "$1"; then
+    echo "launch_cluster.sh: the ${roles[$1]} failed to start; last lines of ${logs[$1]}:" >&2
+    tail -n 15 "${logs[$1]}" >&2
+    stop_all
+    exit 1
+  fi
+}
+stop_all() {
+  stopping=1
+  "$BIN/apprentice-ctl" --run "$name" checkpoint --timeout 3 >/dev/null 2>&1 || true
+  sleep 1
+  "$BIN/apprentice-ctl" --run "$name" stop --timeout 3 >/dev/null 2>&1 || true
+  local deadline=$((SECONDS + 20))
+  for key in "${!pids[@]}"; do
+    while alive "$key" && [ $SECONDS -lt $deadline ]; do sleep 0.2; done
+    alive "$key" && kill -TERM "${pids[$key]}" 2>/dev/null
+  done
+  deadline=$((SECONDS + 10))
+  for key in "${!pids[@]}"; do
+    while alive "$key" && [ $SECONDS -lt $deadline ]; do sleep 0.2; done
+    alive "$key" && { echo "launch_cluster.sh: killing ${roles[$key]} (no clean stop)" >&2; kill -KILL "${pids[$key]}" 2>/dev/null; }
+    wait "${pids[$key]}" 2>/dev/null
+  done
+}
+interrupted=0
+trap 'interrupted=1' INT TERM
+
+echo "apprentice: run '$name' ($algorithm) in $run_dir, $((actors_per_core * cores)) actors on $cores cores"
+start replay replay-server "$run_dir/logs/replay.log" "$BIN/apprentice-replay-server" "${common[@]}" --id replay "${resume_flag[@]}"
+check_started replay 1
+case "$algorithm" in
+  pofd-*|gail)
+    start discriminator discriminator "$run_dir/logs/discriminator.log" "$BIN/apprentice-discriminator" "${common[@]}" --id discriminator "${resume_flag[@]}"
+    check_started discriminator 1 ;;
+esac
+start learner learner "$run_dir/logs/learner.log" "$BIN/apprentice-learner" "${common[@]}" --id learner "${resume_flag[@]}"
+check_started learner 1
+start evaluator evaluator "$run_dir/logs/evaluator.log" "$BIN/apprentice-actor" "${common[@]}" --eval --id evaluator
+num_actors=$((actors_per_core * cores))
+start_actor() {  # index: actor i runs on core i / actors_per_core
+  start "actor-$1" "actor $1" "$run_dir/logs/actor-$1.log" "$BIN/apprentice-actor" "${common[@]}" \
+    --index "$1" --num-actors "$num_actors" --cpu "$(($1 / actors_per_core))" --id "actor-$1"
+}
+for ((i = 0; i < num_actors; i++)); do start_actor "$i"; done
+check_started evaluator 1
+if [ -n "$hosts" ]; then
+  # Remote actors need only the run name: they read the config from the run config topic.
+  while read -r host per_core host_cores dir; do
+    [[ -z "$host" || "$host" == \#* ]] && continue
+    for ((c = 0; c < host_cores; c++)); do
+      for ((a = 0; a < per_core; a++)); do
+        start "remote-$host-$c-$a" "actor on $host" "$run_dir/logs/actor-$host-$c-$a.log" \
+          ssh "$host" "cd '${dir:-$ROOT}' && CYCLONEDDS_URI='${REMOTE_CYCLONEDDS_URI:-$CYCLONEDDS_URI}' exec build/bin/apprentice-actor --run '$name' --cpu $c --id actor-$host-$c-$a"
+      done
+    done
+  done <"$hosts"
+fi
+start monitor monitor "$run_dir/logs/monitor.log" "$BIN/apprentice-monitor" --run "$name" --plain \
+  --csv "$run_dir/monitor.csv" --jsonl "$run_dir/stats.jsonl"
+
+last_row() { [ -s "$run_dir/monitor.csv" ] && tail -n 1 "$run_dir/monitor.csv"; }
+col() {  # column name -> value from the last row
+  [ -s "$run_dir/monitor.csv" ] || { echo 0; return; }
+  awk -F, -v c="$1" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i } END { if (k) print $k; else print 0 }' \
+    <(head -n 1 "$run_dir/monitor.csv"; tail -n 1 "$run_dir/monitor.csv")
+}
+best_eval() { [ -s "$run_dir/monitor.csv" ] && awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "eval_return") r = i; if ($i == "eval_episodes") e = i } next } $e > 0 && (b == "" || $r > b) { b = $r } END { print (b == "" ? "nan" : b) }' "$run_dir/monitor.csv" || echo nan; }
+
+start_time=$SECONDS
+restarts=0
+next_report=$((SECONDS + 10))
+reason="stopped"
+while :; do
+  sleep 1
+  [ $interrupted = 1 ] && { reason="interrupted (Ctrl-C)"; break; }
+  for key in "${!pids[@]}"; do
+    alive "$key" && continue
+    case "$key" in
+      actor-*)
+        restarts=$((restarts + 1))
+        echo "apprentice: ${roles[$key]} exited; restarting it (restart $restarts)"
+        start_actor "${key#actor-}" ;;
+      remote-*)
+        echo "apprentice: ${roles[$key]} exited (remote actors are not restarted from here)"
+        unset "pids[$key]" ;;
+      monitor) start monitor monitor "$run_dir/logs/monitor.log" "$BIN/apprentice-monitor" --run "$name" --plain \
+                 --csv "$run_dir/monitor.csv.$SECONDS" --jsonl "$run_dir/stats.jsonl.$SECONDS" ;;
+      *)
+        echo "apprentice: the ${roles[$key]} exited unexpectedly; last lines of ${logs[$key]}:" >&2
+        tail -n 15 "${logs[$key]}" >&2
+        reason="failed (${roles[$key]} died)"
+        break 2 ;;
+    esac
+  done
+  elapsed=$((SECONDS - start_time))
+  env_steps=$(col env_steps)
+  if [ "$quiet" = 0 ] && [ $SECONDS -ge $next_report ]; then
+    next_report=$((SECONDS + 10))
+    printf 'apprentice: %4ds  env steps %-9s (%s/s)  updates %-8s (%s/s)  replay %-8s  eval return %s  train return %s\n' \
+      "$elapsed" "$env_steps" "$(col env_steps_per_s)" "$(col learner_updates)" "$(col updates_per_s)" \
+      "$(col replay_size)" "$(col eval_return)" "$(col train_return)"
+  fi
+  if [ "${steps:-0}" != 0 ] && awk -v a="$env_steps" -v b="$steps" 'BEGIN { exit !(a + 0 >= b + 0) }'; then
+    reason="step budget reached"; break
+  fi
+  if [ "${seconds:-0}" != 0 ] && [ "$elapsed" -ge "${seconds%.*}" ]; then reason="time budget reached"; break; fi
+done
+echo "apprentice: $reason; checkpointing and stopping"
+stop_all
+status=0
+[[ "$reason" == failed* ]] && status=1
+echo "RESULT launch run=$name algorithm=$algorithm eval_return=$(col eval_return) best_eval_return=$(best_eval) env_steps=$(col env_steps) learner_updates=$(col learner_updates) wall_s=$((SECONDS - start_time)) actor_restarts=$restarts status=$reason"
+echo "apprentice: logs, stats and checkpoints in $run_dir (curves: build/bin/apprentice-monitor plot --csv $run_dir/monitor.csv --out $run_dir/curves.png)"
+exit $status
