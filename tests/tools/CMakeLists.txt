@@ -5,3 +5,7 @@ apprentice_test(monitor_test SOURCES monitor_test.cc DEPS apprentice_monitor LAB
 target_compile_definitions(monitor_test PRIVATE APPRENTICE_MONITOR="$<TARGET_FILE:apprentice-monitor>"
   APPRENTICE_CTL="$<TARGET_FILE:apprentice-ctl>")
 add_dependencies(monitor_test apprentice-monitor apprentice-ctl)
+apprentice_test(video_test SOURCES video_test.cc DEPS ${OpenCV_LIBS} LABELS integration TIMEOUT 180)
+target_include_directories(video_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR})
+target_compile_definitions(video_test PRIVATE APPRENTICE_RENDER="$<TARGET_FILE:apprentice-render>")
+add_dependencies(video_test apprentice-render)

@@ -1,0 +1,81 @@
+// apprentice-render: a video of a policy snapshot (or of zero actions) on a MuJoCo task,
+// rendered headless (OSMesa) and written with OpenCV.
+//   apprentice-render --config run.yaml [--policy policy.snapshot] --out episode.avi
+// Exit codes: 0 ok, 1 failure, 2 usage or bad input.
+#include <cstdio>
+#include <random>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "core/common/config.h"
+#include "core/common/error.h"
+#include "core/envs/registry.h"
+#include "core/policy/acting_policy.h"
+#include "core/policy/policy_file.h"
+#include "tools/render/video_renderer.h"
+
+using namespace apprentice;
+
+int main(int argc, char** argv) {
+  CLI::App app{"apprentice-render: headless video of a policy on a MuJoCo task"};
+  std::string config_path, policy_path, out = "episode.avi", task;
+  std::vector<std::string> overrides;
+  render::VideoOptions options;
+  int episodes = 1, max_frames = 0;
+  uint64_t seed = 1;
+  app.add_option("-c,--config", config_path, "run config (task and policy shape)");
+  app.add_option("--task", task, "task name (overrides task.name)");
+  app.add_option("-s,--set", overrides, "config override key=value");
+  app.add_option("--policy", policy_path, "policy snapshot (apprentice-ctl snapshot); default: zero actions");
+  app.add_option("--out", out, "video file (.avi, MJPG)");
+  app.add_option("--episodes", episodes, "episodes to record")->check(CLI::PositiveNumber);
+  app.add_option("--max-frames", max_frames, "stop after this many frames (0: whole episodes)");
+  app.add_option("--seed", seed, "seed of the first episode");
+  app.add_option("--width", options.width, "frame width")->check(CLI::Range(16, 4096));
+  app.add_option("--height", options.height, "frame height")->check(CLI::Range(16, 4096));
+  app.add_option("--camera", options.camera, "camera id (-1: tracking camera)");
+  app.add_option("--fps", options.fps, "frames per second of the file (0: real time)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    Config config = config_path.empty() ? Config() : Config::LoadFile(config_path);
+    for (const auto& o : overrides) config.ApplyOverride(o);
+    if (!task.empty()) config.ApplyOverride("task.name=" + task);
+    auto env = envs::MakeEnv(config.Get<std::string>("task.name"), config.Section("task"));
+    envs::MujocoEnv* sim = render::FindMujocoEnv(*env);
+    if (sim == nullptr) throw Error(ErrorCode::kInvalidArgument, env->spec().name + " is not a MuJoCo task: nothing to render");
+    const auto& spec = env->spec();
+    std::unique_ptr<policy::ActingPolicy> acting;
+    if (!policy_path.empty()) {
+      acting = std::make_unique<policy::ActingPolicy>(policy::ReadPolicyConfig(config, spec), 0);
+      policy::LoadInto(policy::LoadPolicySnapshot(policy_path), *acting);
+    }
+    const double fps = options.fps > 0 ? options.fps : 1.0 / sim->dt();
+    cv::VideoWriter writer(out, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(options.width, options.height));
+    if (!writer.isOpened()) throw Error(ErrorCode::kIo, out + ": cannot open for writing a video");
+    render::OffscreenRenderer renderer(sim->model(), options.width, options.height);
+    std::vector<float> obs(spec.obs_dim), action(spec.act_dim, 0.0f), none;
+    std::mt19937_64 rng(seed);
+    int frames = 0;
+    for (int e = 0; e < episodes && (max_frames == 0 || frames < max_frames); ++e) {
+      env->Reset(seed + e, obs);
+      double ret = 0;
+      envs::StepResult r;
+      do {
+        const auto& pixels = renderer.Render(sim->model(), sim->data(), options.camera, options.distance);
+        writer.write(cv::Mat(options.height, options.width, CV_8UC3, const_cast<unsigned char*>(pixels.data())));
+        ++frames;
+        if (acting) acting->Act(obs, 1, true, rng, action, none);
+        r = env->Step(action, obs);
+        ret += r.dense_reward;
+      } while (!r.terminated && !r.truncated && (max_frames == 0 || frames < max_frames));
+      std::printf("episode %d: return %.2f, %d frames so far\n", e, ret, frames);
+    }
+    writer.release();
+    std::printf("wrote %s: %d frames at %.1f fps\n", out.c_str(), frames, fps);
+    return 0;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "apprentice-render: %s\n", e.what());
+    return ExitCodeFor(e.code());
+  }
+}
