@@ -64,6 +64,8 @@ rows = [
      f"the critic's weight gradients)"),
     ("apprentice PPO minibatch update", f"{ppo:.1f} /s"),
     (f"torch {m['torch_version']} PPO minibatch update", f"{t_ppo:.1f} /s (ratio {ppo / t_ppo:.2f})"),
+    ("actor inference, batch 1", f"DDPG 256-256 policy {m['act_ddpg_policy_us']:.1f} us, "
+     f"PPO 64-64 policy + sample {m['act_ppo_policy_us']:.1f} us"),
 ]
 for label, value in rows:
     print(f"{label + ':':<42} {value}")

@@ -179,6 +179,24 @@ TEST(GaussianPolicyTest, FisherVectorProductIsTheKlHessian) {
   }
 }
 
+TEST(GaussianPolicyTest, HalfTheFisherQuadraticIsTheKlOfASmallStep) {
+  for (LogStdMode mode : {LogStdMode::kStateIndependent, LogStdMode::kStateDependent}) {
+    GaussianPolicy pi = MakeGaussian(mode, 22);
+    std::mt19937_64 rng(23);
+    const Matrix obs = RandomMatrix(4, 32, rng);
+    pi.Forward(obs);
+    const Matrix mean_old = pi.mean(), log_std_old = pi.log_std();
+    const Vector v = 1e-2f * Vector(RandomMatrix(static_cast<int>(pi.parameters().size()), 1, rng));
+    Vector fv;
+    pi.FisherVectorProduct(v, 0.0f, fv);
+    pi.parameters().values() += v;
+    pi.Forward(obs);
+    RowVector kl;
+    DiagGaussianKl(mean_old, log_std_old, pi.mean(), pi.log_std(), kl);
+    EXPECT_NEAR(kl.mean(), 0.5f * v.dot(fv), 0.05 * 0.5 * v.dot(fv));
+  }
+}
+
 TEST(ConjugateGradientTest, SolvesASymmetricPositiveDefiniteSystem) {
   std::mt19937_64 rng(13);
   const Matrix m = RandomMatrix(20, 20, rng);
@@ -186,6 +204,43 @@ TEST(ConjugateGradientTest, SolvesASymmetricPositiveDefiniteSystem) {
   const Vector b = RandomMatrix(20, 1, rng);
   const Vector x = ConjugateGradient([&](const Vector& p, Vector& out) { out = a * p; }, b, 60);
   EXPECT_LT((a * x - b).norm() / b.norm(), 1e-3f);
+}
+
+TEST(GaussianPolicyTest, NaturalGradientStepHasThePlannedKl) {
+  // One TRPO step as the reimplementations take it (cg_iters 10, cg_damping 0.1, max_kl 0.01):
+  // x = (F + 0.1 I)^-1 g by CG, scaled so that 0.5 s^T (F + 0.1 I) s = max_kl. The damped
+  // quadratic over-estimates the KL, so the measured KL(old || new) is at most about max_kl,
+  // and the surrogate improves.
+  GaussianPolicy pi = MakeGaussian(LogStdMode::kStateIndependent, 20);
+  std::mt19937_64 rng(21);
+  const int batch = 64;
+  const Matrix obs = RandomMatrix(4, batch, rng);
+  pi.Forward(obs);
+  Matrix actions;
+  pi.Sample(rng, actions);
+  const RowVector adv = RandomMatrix(1, batch, rng);
+  RowVector old_logp;
+  pi.LogProb(actions, old_logp);
+  const Matrix mean_old = pi.mean(), log_std_old = pi.log_std();
+  // Surrogate mean(A * logp): its gradient is the policy gradient.
+  pi.parameters().ZeroGrad();
+  pi.Backward(actions, adv / static_cast<float>(batch), RowVector::Zero(batch));
+  const Vector g = pi.parameters().grads();
+  const Vector x = ConjugateGradient(
+      [&](const Vector& v, Vector& out) { pi.FisherVectorProduct(v, 0.1f, out); }, g, 10);
+  Vector fx;
+  pi.FisherVectorProduct(x, 0.1f, fx);
+  const float delta = 0.01f;
+  const Vector step = std::sqrt(2 * delta / x.dot(fx)) * x;
+  const Vector theta = pi.parameters().values();
+  pi.parameters().values() = theta + step;
+  pi.Forward(obs);
+  RowVector kl, logp;
+  DiagGaussianKl(mean_old, log_std_old, pi.mean(), pi.log_std(), kl);
+  EXPECT_LT(kl.mean(), 1.2f * delta);
+  EXPECT_GT(kl.mean(), 0.2f * delta);
+  pi.LogProb(actions, logp);
+  EXPECT_GT((logp - old_logp).dot(adv), 0.0f);
 }
 
 TEST(QCriticTest, ParameterAndActionGradientsMatchFiniteDifferences) {

@@ -5,6 +5,8 @@
 //          Polyak updates of both targets
 //   ppo    one PPO minibatch update, batch 64, 64-64 tanh Gaussian policy and value net,
 //          clipped surrogate + value loss, joint grad-norm clipping, Adam
+//   act    an actor's per-step inference at batch 1: the DDPG policy (256-256) and the PPO
+//          Gaussian policy (64-64), microseconds per call
 // Prints "key=value" lines; rates are the median of --repeats timed runs of ~--seconds each.
 #include <cblas.h>
 
@@ -181,14 +183,15 @@ int main(int argc, char** argv) {
       seconds = std::atof(argv[++i]);
     } else if (arg == "--repeats" && i + 1 < argc) {
       repeats = std::atoi(argv[++i]);
-    } else if (arg == "sgemm" || arg == "ddpg" || arg == "ppo") {
+    } else if (arg == "sgemm" || arg == "ddpg" || arg == "ppo" || arg == "act") {
       what.push_back(arg);
     } else {
-      std::fprintf(stderr, "usage: nets_bench [sgemm] [ddpg] [ppo] [--seconds S] [--repeats N]\n");
+      std::fprintf(stderr,
+                   "usage: nets_bench [sgemm] [ddpg] [ppo] [act] [--seconds S] [--repeats N]\n");
       return 2;
     }
   }
-  if (what.empty()) what = {"sgemm", "ddpg", "ppo"};
+  if (what.empty()) what = {"sgemm", "ddpg", "ppo", "act"};
   Eigen::setNbThreads(1);
   const char* threads = std::getenv("OPENBLAS_NUM_THREADS");
   if (threads == nullptr || std::string(threads) != "1") {
@@ -202,6 +205,21 @@ int main(int argc, char** argv) {
       const double rate = Rate([&] { ddpg.Update(); }, seconds, repeats);
       std::printf("ddpg_updates_per_s=%.1f\nddpg_mflop_per_update=%.2f\nddpg_gflops=%.2f\n", rate,
                   ddpg.Flops() / 1e6, rate * ddpg.Flops() / 1e9);
+    } else if (w == "act") {
+      DeterministicPolicy ddpg_pi({.obs_dim = 11, .act_dim = 3, .hidden = {256, 256}}, 8);
+      GaussianPolicy ppo_pi({.obs_dim = 11, .act_dim = 3, .hidden = {64, 64}}, 9);
+      const Matrix obs = Matrix::Random(11, 1);
+      Matrix action;
+      std::mt19937_64 rng(10);
+      const double ddpg_rate = Rate([&] { ddpg_pi.Forward(obs); }, seconds / 2, repeats);
+      const double ppo_rate = Rate(
+          [&] {
+            ppo_pi.Forward(obs);
+            ppo_pi.Sample(rng, action);
+          },
+          seconds / 2, repeats);
+      std::printf("act_ddpg_policy_us=%.2f\nact_ppo_policy_us=%.2f\n", 1e6 / ddpg_rate,
+                  1e6 / ppo_rate);
     } else {
       Ppo ppo;
       std::printf("ppo_updates_per_s=%.1f\n", Rate([&] { ppo.Update(); }, seconds, repeats));
