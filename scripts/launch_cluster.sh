@@ -20,6 +20,7 @@
 #   --resume DIR           continue runs/<name> from its checkpoints
 #   --hosts FILE           also start actors on remote hosts over ssh (deploy/README.md)
 #   --quiet                no live progress lines
+#   --no-setup             skip scripts/setup.sh (the build must exist)
 # Exit codes: 0 finished (budget reached or Ctrl-C, after a clean stop); 1 a component failed
 # to start or the run failed; 2 usage.
 set -uo pipefail
@@ -27,8 +28,8 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 DEFAULT_CONFIG=configs/default.yaml
 
-usage() { sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; }
-config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0
+usage() { sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; }
+config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1
 overrides=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -42,6 +43,7 @@ while [ $# -gt 0 ]; do
     --resume) resume=$2; shift 2 ;;
     --hosts) hosts=$2; shift 2 ;;
     --quiet) quiet=1; shift ;;
+    --no-setup) setup=0; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "launch_cluster.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -49,7 +51,9 @@ done
 [[ "$actors_per_core" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --actors-per-core must be a positive integer" >&2; exit 2; }
 [[ "$cores" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --cores must be a positive integer" >&2; exit 2; }
 
-scripts/setup.sh || { echo "launch_cluster.sh: setup failed" >&2; exit 1; }
+if [ "$setup" = 1 ]; then
+  scripts/setup.sh || { echo "launch_cluster.sh: setup failed" >&2; exit 1; }
+fi
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$ROOT/deploy/cyclonedds-loopback.xml}
 BIN=$ROOT/build/bin
 

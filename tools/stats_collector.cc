@@ -1,5 +1,6 @@
 #include "tools/stats_collector.h"
 
+#include <algorithm>
 #include <numeric>
 
 #include "core/dds/sequence.h"
@@ -19,7 +20,7 @@ void PushBounded(std::deque<double>& v, double x, size_t n) {
 }  // namespace
 
 std::vector<std::string> RowColumns() {
-  return {"wall_s", "env_steps", "env_steps_per_s", "actors", "learner_updates", "updates_per_s",
+  return {"wall_s", "env_steps", "env_steps_per_s", "actors", "actor_policy_version", "learner_updates", "updates_per_s",
           "policy_version", "critic_loss", "actor_loss", "mean_q", "replay_size", "demo_count",
           "replay_samples_per_s", "train_return", "train_sparse_return", "eval_return",
           "eval_success", "eval_episodes", "discriminator_version", "disc_expert_accuracy",
@@ -28,6 +29,7 @@ std::vector<std::string> RowColumns() {
 
 std::vector<double> RowValues(const MonitorRow& r) {
   return {r.wall_s, static_cast<double>(r.env_steps), r.env_steps_per_s, static_cast<double>(r.actors),
+          static_cast<double>(r.actor_policy_version),
           static_cast<double>(r.learner_updates), r.updates_per_s, static_cast<double>(r.policy_version),
           r.critic_loss, r.actor_loss, r.mean_q, static_cast<double>(r.replay_size),
           static_cast<double>(r.demo_count), r.replay_samples_per_s, r.train_return,
@@ -61,7 +63,7 @@ void StatsCollector::Poll() {
   });
   actors_.TakeValid(v_actors_, [&](const dds::ActorStats& s) {
     actor_state_[std::string(dds::GetString(s.header.sender_id))] = {s.env_steps, s.env_steps_per_s,
-                                                                     s.evaluation};
+                                                                     s.evaluation, s.policy_version};
   });
   replay_.TakeValid(v_replay_, [&](const dds::ReplayStats& s) {
     latest_.replay_size = s.size;
@@ -91,8 +93,11 @@ MonitorRow StatsCollector::Row(double wall_s) const {
   row.env_steps = 0;
   row.env_steps_per_s = 0;
   row.actors = 0;
+  bool first = true;
   for (const auto& [id, a] : actor_state_) {
     if (a.evaluation) continue;
+    row.actor_policy_version = first ? a.policy_version : std::min(row.actor_policy_version, a.policy_version);
+    first = false;
     row.env_steps += a.env_steps;
     row.env_steps_per_s += a.rate;
     ++row.actors;

@@ -20,6 +20,7 @@ struct MonitorRow {
   uint64_t env_steps = 0;          // sum over training actors
   double env_steps_per_s = 0;
   int actors = 0;
+  uint64_t actor_policy_version = 0;  // oldest policy version any training actor acts with
   uint64_t learner_updates = 0;
   double updates_per_s = 0;
   uint64_t policy_version = 0;
@@ -69,6 +70,7 @@ class StatsCollector {
     uint64_t env_steps;
     double rate;
     bool evaluation;
+    uint64_t policy_version;
   };
   std::map<std::string, ActorState> actor_state_;
   std::deque<double> train_returns_, train_sparse_, eval_returns_, eval_success_;

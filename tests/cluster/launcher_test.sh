@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The launcher starts a small cluster, restarts a killed actor, stops on its time budget with a
+# clean shutdown (exit 0, a RESULT line, monitor rows) and leaves no stray processes.
+#   launcher_test.sh SOURCE_DIR
+set -uo pipefail
+cd "$1"
+name=launcher-test-$$
+log=$(mktemp)
+cfg=$(mktemp --suffix=.yaml)
+cleanup() { pkill -KILL -f -- "run.name=$name" 2>/dev/null; rm -rf "runs/$name" "$log" "$cfg"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; cat "$log"; for f in runs/"$name"/logs/*.log; do echo "--- $f"; tail -n 15 "$f"; done; exit 1; }
+cat >"$cfg" <<YAML
+run: {name: $name, seed: 2}
+task: {name: inverted-pendulum}
+algorithm: ddpg
+policy: {hidden: [32, 32]}
+actor: {envs: 2, chunk_length: 16, stats_period_s: 0.5}
+evaluator: {episodes: 2}
+replay:
+  tables:
+    prioritized: {capacity: 20000, min_size_to_sample: 200}
+learner: {batch_size: 32, publish_every: 20, warmup_steps: 200}
+YAML
+scripts/launch_cluster.sh --no-setup --config "$cfg" --cores 1 --actors-per-core 2 --seconds 45 >"$log" 2>&1 &
+launcher=$!
+# Kill one actor once the cluster runs; the launcher must start it again.
+for _ in $(seq 60); do
+  sleep 1
+  victim=$(pgrep -f -- "run.name=$name.*--id actor-1" | head -n1)
+  [ -n "$victim" ] && [ -s "runs/$name/monitor.csv" ] && break
+done
+[ -n "${victim:-}" ] || fail "actor-1 never started"
+sleep 5
+kill -KILL "$victim"
+wait "$launcher"
+status=$?
+[ "$status" = 0 ] || fail "launcher exited with $status"
+grep -q "actor 1 exited; restarting it" "$log" || fail "the killed actor was not restarted"
+grep -q "^RESULT launch run=$name" "$log" || fail "no RESULT line"
+rows=$(($(wc -l <"runs/$name/monitor.csv") - 1))
+[ "$rows" -ge 5 ] || fail "the monitor wrote $rows rows"
+sleep 1
+stray=$(pgrep -f -- "run.name=$name" | grep -v "^$$\$" || true)
+[ -z "$stray" ] || fail "stray processes after the launcher exited: $(ps -o pid,args -p $stray | tail -n +2)"
+[ -f "runs/$name/checkpoints/replay.ckpt" ] || echo "note: no replay checkpoint was written"
+echo "PASS: $(grep '^RESULT' "$log")"
