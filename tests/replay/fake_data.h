@@ -21,7 +21,9 @@ namespace apprentice::replay::fake {
 
 inline constexpr uint64_t kEpisodeLength = 37;
 
-inline float StreamTag(uint32_t actor, uint32_t env) { return static_cast<float>(actor * 100 + env); }
+inline float StreamTag(uint32_t actor, uint32_t env) {
+  return static_cast<float>(actor * 100 + env);
+}
 
 inline void Observation(uint32_t actor, uint32_t env, uint64_t g, uint32_t obs_dim, float* out) {
   out[0] = StreamTag(actor, env);

@@ -5,17 +5,17 @@
 //   stats    watches ReplayStats for --seconds; prints the insert rate the server counted
 //            (steady windows only) and the final size
 // Every figure is printed as "key=value" on one line for the script to pick up.
-#include <algorithm>
-#include <thread>
 #include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <deque>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
@@ -38,10 +38,12 @@ int Publish(dds::Node& node, double seconds, uint32_t envs, uint32_t chunk, uint
     return 1;
   }
   std::vector<replay::testing::OwnedChunk> chunks;
-  for (uint32_t e = 0; e < envs; ++e) chunks.push_back(replay::fake::StreamChunk(actor, e, 0, chunk, 11, 3));
+  for (uint32_t e = 0; e < envs; ++e)
+    chunks.push_back(replay::fake::StreamChunk(actor, e, 0, chunk, 11, 3));
   uint64_t sent = 0, timeouts = 0;
   const auto start = Clock::now();
-  const auto end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  const auto end =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   dds::TrajectoryChunk msg{};
   while (Clock::now() < end) {
     for (uint32_t e = 0; e < envs; ++e) {
@@ -71,7 +73,8 @@ int Learn(dds::Node& node, double seconds, uint32_t batch, uint32_t seq, uint32_
     return 1;
   }
   const auto wait_writer = Clock::now() + 20s;
-  while (replies.MatchedWriters() < 1 && Clock::now() < wait_writer) std::this_thread::sleep_for(5ms);
+  while (replies.MatchedWriters() < 1 && Clock::now() < wait_writer)
+    std::this_thread::sleep_for(5ms);
   std::map<uint64_t, Clock::time_point> pending;
   uint64_t next_id = 0, ok = 0, not_ok = 0, sequences = 0;
   std::vector<double> latency_ms;
@@ -87,7 +90,8 @@ int Learn(dds::Node& node, double seconds, uint32_t batch, uint32_t seq, uint32_
   };
   // Warm-up (discovery, first allocations) is not measured.
   const auto warm_end = Clock::now() + 500ms;
-  const auto end = warm_end + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  const auto end = warm_end + std::chrono::duration_cast<Clock::duration>(
+                                  std::chrono::duration<double>(seconds));
   bool measuring = false;
   Clock::time_point start;
   while (pending.size() < inflight) send();
@@ -118,11 +122,14 @@ int Learn(dds::Node& node, double seconds, uint32_t batch, uint32_t seq, uint32_
   const double s = Seconds(Clock::now() - start);
   std::sort(latency_ms.begin(), latency_ms.end());
   auto pct = [&](double q) {
-    return latency_ms.empty() ? 0.0 : latency_ms[std::min(latency_ms.size() - 1, static_cast<size_t>(q * latency_ms.size()))];
+    return latency_ms.empty() ? 0.0
+                              : latency_ms[std::min(latency_ms.size() - 1,
+                                                    static_cast<size_t>(q * latency_ms.size()))];
   };
-  std::printf("batches_per_s=%.1f sequences_per_s=%.0f p50_ms=%.3f p99_ms=%.3f not_ok=%llu inflight=%u\n",
-              ok / s, sequences / s, pct(0.50), pct(0.99), static_cast<unsigned long long>(not_ok),
-              inflight);
+  std::printf(
+      "batches_per_s=%.1f sequences_per_s=%.0f p50_ms=%.3f p99_ms=%.3f not_ok=%llu inflight=%u\n",
+      ok / s, sequences / s, pct(0.50), pct(0.99), static_cast<unsigned long long>(not_ok),
+      inflight);
   return 0;
 }
 
@@ -134,7 +141,8 @@ int Watch(dds::Node& node, double seconds) {
   };
   std::vector<Point> points;
   uint64_t size = 0, capacity = 0, rejects = 0;
-  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(seconds));
   while (Clock::now() < end) {
     if (!reader.Wait(100ms)) continue;
     reader.Take([&](const dds::ReplayStats& m) {
@@ -157,10 +165,11 @@ int Watch(dds::Node& node, double seconds) {
     rate = static_cast<double>(points[last].inserts - points[first].inserts) /
            ((points[last].stamp_ns - points[first].stamp_ns) * 1e-9);
   }
-  std::printf("inserts_per_s=%.0f size=%llu capacity=%llu total_inserts=%llu rejects=%llu windows=%zu\n",
-              rate, static_cast<unsigned long long>(size), static_cast<unsigned long long>(capacity),
-              static_cast<unsigned long long>(points.empty() ? 0 : points.back().inserts),
-              static_cast<unsigned long long>(rejects), first < last ? last - first : 0);
+  std::printf(
+      "inserts_per_s=%.0f size=%llu capacity=%llu total_inserts=%llu rejects=%llu windows=%zu\n",
+      rate, static_cast<unsigned long long>(size), static_cast<unsigned long long>(capacity),
+      static_cast<unsigned long long>(points.empty() ? 0 : points.back().inserts),
+      static_cast<unsigned long long>(rejects), first < last ? last - first : 0);
   return 0;
 }
 

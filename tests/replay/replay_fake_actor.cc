@@ -2,12 +2,11 @@
 // tests/replay/fake_data.h (chunk by chunk, environments interleaved), optionally followed by
 // malformed chunks, waits until the server acknowledged them, and exits 0 (1 on failure).
 //   replay_fake_actor --run RUN --id actor-0 --actor 0 --envs 2 --chunks 4 --steps 50 [--malformed]
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <limits>
-
-#include <CLI/CLI.hpp>
 
 #include "core/dds/node.h"
 #include "core/dds/writer.h"

@@ -5,8 +5,8 @@
 //              of --stream-steps per actor, --envs each); then one key's priority is raised to
 //              1e4 and its share of later draws measured; malformed requests get BAD_REQUEST
 //              and a malformed priority update is sent for the server to reject.
+#include <CLI/CLI.hpp>
 #include <algorithm>
-#include <thread>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,9 +15,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
@@ -50,12 +49,10 @@ std::vector<T> Copy(const S& seq) {
 
 class Learner {
  public:
-  Learner(dds::Node& node)
-      : node_(node), requests_(node), replies_(node), updates_(node) {}
+  Learner(dds::Node& node) : node_(node), requests_(node), replies_(node), updates_(node) {}
 
   bool Connect() {
-    return requests_.WaitForReaders(1, 20s) && updates_.WaitForReaders(1, 20s) &&
-           WaitForWriter();
+    return requests_.WaitForReaders(1, 20s) && updates_.WaitForReaders(1, 20s) && WaitForWriter();
   }
 
   std::optional<Reply> Request(uint32_t batch, uint32_t seq, uint32_t timeout_ms) {
@@ -71,8 +68,7 @@ class Learner {
     while (!got && std::chrono::steady_clock::now() < deadline) {
       if (!replies_.Wait(100ms)) continue;
       replies_.Take([&](const dds::SampleReply& s) {
-        if (s.request_id != req.request_id ||
-            dds::GetString(s.requester_id) != node_.sender_id()) {
+        if (s.request_id != req.request_id || dds::GetString(s.requester_id) != node_.sender_id()) {
           return;
         }
         Reply r;
@@ -144,8 +140,7 @@ std::string CheckSequence(const Reply& r, uint32_t b, const std::vector<uint64_t
   }
   const auto g0 = static_cast<uint64_t>(obs[1]);
   const uint64_t to_end = fake::kEpisodeLength - g0 % fake::kEpisodeLength;
-  const uint64_t expected_len =
-      std::min<uint64_t>({n, to_end, stream_steps[actor] - g0});
+  const uint64_t expected_len = std::min<uint64_t>({n, to_end, stream_steps[actor] - g0});
   if (r.lengths[b] != expected_len) {
     why << "length " << r.lengths[b] << ", expected " << expected_len << " (step " << g0 << ")";
     return why.str();
@@ -242,7 +237,8 @@ int main(int argc, char** argv) {
           ++sequences;
           if (r->is_demo[b] != 0) {  // demos: checked by key range only
             ++demo_sequences;
-            if (r->keys[b] >= demo_count) fail("key " + std::to_string(r->keys[b]) + " marked demo");
+            if (r->keys[b] >= demo_count)
+              fail("key " + std::to_string(r->keys[b]) + " marked demo");
             continue;
           }
           if (r->keys[b] < demo_count) fail("demo key not marked as a demonstration");

@@ -4,9 +4,9 @@
 // process watches the server's ReplayStats topic and starts, signals and waits for the others.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <csignal>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -15,10 +15,10 @@
 #include <sstream>
 #include <string>
 
-#include "core/demos/writer.h"
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
 #include "core/dds/sequence.h"
+#include "core/demos/writer.h"
 #include "tests/common/subprocess.h"
 #include "tests/replay/test_util.h"
 
@@ -124,7 +124,8 @@ class ReplayProcessTest : public ::testing::Test {
         s.demo_count = m.demo_count;
         s.total_inserts = m.total_inserts;
         s.priority_max = m.priority_max;
-        for (const auto& nv : dds::View(m.rejects)) s.rejects[std::string(dds::GetString(nv.name))] = nv.value;
+        for (const auto& nv : dds::View(m.rejects))
+          s.rejects[std::string(dds::GetString(nv.name))] = nv.value;
         last_ = s;
         if (pred(s)) hit = s;
       });
@@ -143,13 +144,12 @@ class ReplayProcessTest : public ::testing::Test {
 TEST_F(ReplayProcessTest, FakeActorToFakeLearner) {
   const fs::path config = WriteConfig("min_size_to_sample: 1000", false);
   auto server = StartServer(config, false, "server.log");
-  ASSERT_TRUE(WaitStats([](const Stats&) { return true; }))
-      << "server never published stats:\n" << ReadText(dir_ / "server.log");
+  ASSERT_TRUE(WaitStats([](const Stats&) { return true; })) << "server never published stats:\n"
+                                                            << ReadText(dir_ / "server.log");
 
   // 2 envs × 4 chunks × 50 steps, then 3 chunks the DDS edge rejects and 1 the table rejects.
-  ASSERT_EQ(RunChild(APPRENTICE_FAKE_ACTOR,
-                     {"--id", "actor-0", "--actor", "0", "--envs", "2", "--chunks", "4", "--steps",
-                      "50", "--malformed"}),
+  ASSERT_EQ(RunChild(APPRENTICE_FAKE_ACTOR, {"--id", "actor-0", "--actor", "0", "--envs", "2",
+                                             "--chunks", "4", "--steps", "50", "--malformed"}),
             0);
   auto s = WaitStats([](const Stats& s) { return s.size == 400 && s.DdsRejectTotal() == 3; });
   ASSERT_TRUE(s) << "size " << last_.size << ", dds rejects " << last_.DdsRejectTotal();
@@ -173,9 +173,9 @@ TEST_F(ReplayProcessTest, FakeActorToFakeLearner) {
   ASSERT_TRUE(WaitStats([](const Stats& s) { return s.size == 2000; })) << last_.size;
 
   const fs::path sampled = dir_ / "sample.txt";
-  EXPECT_EQ(RunChild(APPRENTICE_FAKE_LEARNER, {"--mode", "sample", "--out", sampled.string(),
-                                               "--stream-steps", "200", "800", "--envs", "2",
-                                               "--batches", "20"}),
+  EXPECT_EQ(RunChild(APPRENTICE_FAKE_LEARNER,
+                     {"--mode", "sample", "--out", sampled.string(), "--stream-steps", "200", "800",
+                      "--envs", "2", "--batches", "20"}),
             0);
   auto r = ReadResult(sampled);
   EXPECT_EQ(r["error"], "");
