@@ -4,3 +4,4 @@ apprentice_library(apprentice_monitor SOURCES stats_collector.cc curve_files.cc
 apprentice_executable(apprentice-monitor SOURCES monitor_main.cc DEPS apprentice_monitor CLI11::CLI11)
 apprentice_executable(apprentice-ctl SOURCES ctl_main.cc DEPS apprentice_dds apprentice_policy CLI11::CLI11)
 add_subdirectory(render)
+add_subdirectory(demos)
