@@ -1,0 +1,21 @@
+# POfD with TRPO on sparse CartPole (TYPE2: +1 once the pole stayed up 200 steps), one
+# demonstration. Processes: apprentice-discriminator, apprentice-pofd-learner (or
+# apprentice-learner once it dispatches on-policy algorithms), apprentice-actor × N, evaluator.
+run: {name: cartpole-sparse2-pofd-trpo, seed: 1}
+dds: {domain: 0}
+task: {name: cartpole-sparse2}
+algorithm: pofd-trpo
+demos: {path: demos/cartpole.h5, episodes: 1}
+policy: {hidden: [64, 64], activation: tanh}
+actor: {envs: 8, chunk_length: 64}
+evaluator: {episodes: 5}
+learner:
+  batch_steps: 2048
+  max_policy_lag: 1
+  gamma: 0.99
+  gae_lambda: 0.97
+  lambda2: 0.0
+  shaping: {lambda1: 0.1}
+  trpo: {max_kl: 0.01, cg_iters: 10, cg_damping: 0.1}
+discriminator: {hidden: [100, 100], batch_size: 256, round_steps: 2048, updates_per_round: 10, window_steps: 4096}
+budget: {env_steps: 200000, wall_s: 600}

@@ -1,0 +1,358 @@
+#include "learner/pofd/on_policy_learner.h"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "core/common/checksummed_file.h"
+#include "core/common/error.h"
+#include "core/common/signals.h"
+#include "core/dds/sequence.h"
+#include "core/dds/writer.h"
+#include "core/envs/registry.h"
+#include "core/nets/serialisation.h"
+#include "core/policy/policy_config.h"
+#include "core/runtime/control_listener.h"
+#include "core/runtime/rate_meter.h"
+#include "core/runtime/run_config_channel.h"
+#include "core/shaping/discriminator_follower.h"
+#include "discriminator_server/settings.h"
+#include "discriminator_server/trainer.h"
+#include "learner/pofd/agent.h"
+#include "learner/pofd/chunk_collector.h"
+#include "learner/pofd/iteration.h"
+
+namespace apprentice::learner::pofd {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr char kMagic[] = "APPOFDC1";
+constexpr uint32_t kFormat = 1;
+
+class Learner {
+ public:
+  Learner(dds::Node& node, const Config& config, bool resume)
+      : node_(node),
+        config_(config),
+        settings_(ReadOnPolicySettings(config)),
+        spec_(envs::MakeEnv(config.Get<std::string>("task.name"), config.Section("task"))->spec()),
+        agent_(settings_, policy::ReadPolicyConfig(config, spec_), settings_.seed),
+        run_config_(node),
+        weights_writer_(node),
+        stats_writer_(node),
+        control_(node, "learner", &rejects_),
+        batch_(spec_.obs_dim, spec_.act_dim),
+        stats_ticker_(std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))) {
+    if (settings_.optimiser == Optimiser::kBc) {
+      agent_.SetDemonstrations(LoadRunDemos(config, spec_));
+    } else {
+      collector_ = std::make_unique<ChunkCollector>(node, spec_.obs_dim, spec_.act_dim,
+                                                    std::max<size_t>(8 * settings_.batch_steps, 65536), &rejects_);
+      if (settings_.uses_discriminator()) {
+        if (settings_.discriminator == DiscriminatorSource::kLocal) {
+          const auto ds = discriminator::ReadDiscriminatorSettings(config);
+          local_d_ = std::make_unique<discriminator::DiscriminatorTrainer>(ds, spec_, LoadRunDemos(config, spec_));
+          local_updates_ = ds.updates_per_round;
+        } else {
+          model_ = std::make_unique<shaping::DiscriminatorModel>(shaping::ReadDiscriminatorSpec(config, spec_), spec_,
+                                                                 settings_.seed);
+          follower_ = std::make_unique<shaping::DiscriminatorFollower>(
+              node, *model_, shaping::FollowerOptions{settings_.discriminator_stale_s}, &rejects_);
+        }
+      }
+    }
+    spdlog::info("learner {} ({}): task {} (obs {}, act {}), batches of {} steps, max lag {}, λ1 {} (w_env {}), "
+                 "λ2 {}, discriminator {}",
+                 settings_.algorithm, OptimiserName(settings_.optimiser), spec_.name, spec_.obs_dim, spec_.act_dim,
+                 settings_.batch_steps, settings_.max_policy_lag, settings_.shaping.At(0).lambda1,
+                 settings_.shaping.env_weight, settings_.lambda2,
+                 !settings_.uses_discriminator() ? "off" : (local_d_ ? "local" : "topic"));
+    if (resume) Resume();
+  }
+
+  OnPolicyCounters Run() {
+    run_config_.Publish(config_);
+    ++counters_.policy_version;  // v1 (or v+1 after a resume): actors act with these weights
+    PublishWeights();
+    if (follower_ && settings_.wait_for_discriminator_s > 0) {
+      spdlog::info("waiting up to {:.0f} s for discriminator weights", settings_.wait_for_discriminator_s);
+      if (!follower_->WaitForFirst(std::chrono::milliseconds(static_cast<int64_t>(settings_.wait_for_discriminator_s * 1000))))
+        spdlog::warn("no discriminator weights yet: training without shaping until they arrive");
+    }
+    start_ = last_checkpoint_ = Clock::now();
+    bool stop = false;
+    while (!stop && !TerminationRequested()) {
+      for (auto c : control_.Poll()) {
+        if (c == runtime::Command::kStop) stop = true;
+        if (c == runtime::Command::kPause) paused_ = true;
+        if (c == runtime::Command::kResume) paused_ = false;
+        if (c == runtime::Command::kCheckpoint) Checkpoint();
+      }
+      if (stop) break;
+      if (paused_) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      } else if (Iterate()) {
+        ++counters_.policy_version;
+        PublishWeights();
+      }
+      if (follower_) PollDiscriminator();
+      if (stats_ticker_.Due()) PublishStats();
+      if (settings_.checkpoint_every_s > 0 &&
+          Clock::now() - last_checkpoint_ > std::chrono::duration<double>(settings_.checkpoint_every_s))
+        Checkpoint();
+      if (settings_.max_iterations > 0 && counters_.iterations >= settings_.max_iterations) stop = true;
+      if (settings_.max_env_steps > 0 && counters_.env_steps >= settings_.max_env_steps) stop = true;
+    }
+    if (collector_) collector_->Close();
+    PublishStats();
+    Checkpoint();
+    weights_writer_.WaitForAcks(std::chrono::seconds(1));
+    spdlog::info("learner stopping: {} iterations, policy v{}, {} env steps, {} stale chunks dropped",
+                 counters_.iterations, counters_.policy_version, counters_.env_steps, Collector().stale_chunks);
+    counters_.stale_chunks = Collector().stale_chunks;
+    counters_.stale_steps = Collector().stale_steps;
+    counters_.overflow_chunks = Collector().overflow_chunks;
+    counters_.ignored_chunks = Collector().ignored_chunks;
+    counters_.discriminator_loads = follower_ ? follower_->loads() : 0;
+    return counters_;
+  }
+
+ private:
+  CollectorCounters Collector() const { return collector_ ? collector_->counters() : CollectorCounters{}; }
+
+  // One iteration; false when no full batch arrived (nothing was updated).
+  bool Iterate() {
+    if (settings_.optimiser == Optimiser::kBc) {
+      last_ = agent_.BcUpdate(settings_.bc.updates_per_iteration);
+      ++counters_.iterations;
+      return true;
+    }
+    const uint64_t min_version =
+        counters_.policy_version > settings_.max_policy_lag ? counters_.policy_version - settings_.max_policy_lag : 1;
+    collector_->DropOlderThan(min_version);
+    const auto wait_start = Clock::now();
+    const bool full = collector_->Fill(batch_, settings_.batch_steps, min_version, std::chrono::milliseconds(200));
+    wait_s_ += std::chrono::duration<double>(Clock::now() - wait_start).count();
+    if (!full) {
+      if (Clock::now() - last_batch_ > std::chrono::duration<double>(settings_.collect_timeout_s)) {
+        spdlog::warn("no full batch for {:.0f} s ({} of {} steps): are the actors running?", settings_.collect_timeout_s,
+                     batch_.size(), settings_.batch_steps);
+        last_batch_ = Clock::now();
+      }
+      return false;
+    }
+    last_batch_ = Clock::now();
+    counters_.env_steps += batch_.size();
+    const shaping::ShapingTerms terms = settings_.shaping.At(counters_.env_steps);
+    lambda1_ = terms.lambda1;
+    double lag = 0;
+    for (uint64_t v : batch_.versions()) lag += static_cast<double>(counters_.policy_version - std::min(v, counters_.policy_version));
+    mean_lag_ = lag / static_cast<double>(batch_.size());
+    if (local_d_) {
+      local_d_->AddPolicySteps(std::span<const float>(batch_.obs().data(), batch_.size() * spec_.obs_dim),
+                               std::span<const float>(batch_.actions().data(), batch_.size() * spec_.act_dim),
+                               batch_.rewards(), static_cast<int>(batch_.size()));
+      d_report_ = local_d_->Train(local_updates_);
+      mean_bonus_ = ShapeBatch(local_d_->model(), terms, batch_);
+      discriminator_version_ = local_d_->updates();
+    } else if (follower_ && follower_->has_weights()) {
+      mean_bonus_ = ShapeBatch(*model_, terms, batch_);
+      discriminator_version_ = follower_->version();
+      shaped_ = true;
+    } else {
+      // No discriminator weights (yet): w_env·r only.
+      for (auto& r : batch_.training_rewards()) r *= terms.env_weight;
+      shaped_ = false;
+    }
+    double reward = 0, dense = 0;
+    for (size_t i = 0; i < batch_.size(); ++i) {
+      reward += batch_.training_rewards()[i];
+      dense += batch_.dense_rewards()[i];
+    }
+    mean_training_reward_ = reward / static_cast<double>(batch_.size());
+    mean_dense_reward_ = dense / static_cast<double>(batch_.size());
+    last_ = agent_.Update(batch_);
+    if (!last_.finite) {
+      ++nonfinite_;
+      spdlog::error("iteration {}: non-finite update", counters_.iterations + 1);
+    }
+    agent_.ObserveBatch(batch_);
+    batch_.Clear();
+    ++counters_.iterations;
+    return true;
+  }
+
+  void PollDiscriminator() {
+    follower_->Poll();
+    const bool stale = follower_->stale();
+    if (stale && !warned_stale_) spdlog::warn("{}: training goes on with these weights", follower_->Describe());
+    if (!stale && warned_stale_) spdlog::info("{}: discriminator back", follower_->Describe());
+    warned_stale_ = stale;
+  }
+
+  void PublishWeights() {
+    const nets::FlatWeights flat = nets::ExportWeights(agent_.policy().parameters());
+    values_ = flat.values;
+    layout_ = flat.layout;
+    dds::PolicyWeights msg{};
+    msg.version = counters_.policy_version;
+    dds::SetString(msg.algorithm, settings_.algorithm);
+    msg.layout_hash = flat.layout_hash;
+    msg.layout = layout_.data();
+    dds::Borrow(msg.parameters, values_);
+    const nets::NormaliserState norm = agent_.normaliser().state();
+    if (agent_.normalises() && norm.count > 0) {
+      mean_ = norm.mean;
+      var_ = norm.var;
+      msg.obs_count = norm.count;
+    } else {
+      mean_.clear();
+      var_.clear();
+      msg.obs_count = 0;
+    }
+    dds::Borrow(msg.obs_mean, mean_);
+    dds::Borrow(msg.obs_var, var_);
+    msg.learner_updates = agent_.updates();
+    msg.env_steps = counters_.env_steps;
+    if (weights_writer_.Write(msg) == dds::WriteResult::kOk) ++published_;
+  }
+
+  void PublishStats() {
+    const CollectorCounters cc = Collector();
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    dds::LearnerStats s{};
+    dds::SetString(s.algorithm, settings_.algorithm);
+    s.updates = counters_.iterations;
+    s.updates_per_s = rate_.Rate(counters_.iterations);
+    s.env_steps = counters_.env_steps;
+    s.policy_version = counters_.policy_version;
+    s.discriminator_version = discriminator_version_;
+    s.critic_loss = last_.value_loss;
+    s.actor_loss = last_.policy_loss;
+    s.mean_q = last_.mean_return;
+    s.mean_abs_td_error = 0;
+    s.priority_mean = 0;
+    s.sample_wait_fraction = elapsed > 0 ? std::min(1.0, wait_s_ / elapsed) : 0.0;
+    std::vector<std::pair<const char*, double>> extra = {
+        {"entropy", last_.entropy},
+        {"approx_kl", last_.approx_kl},
+        {"kl", last_.kl},
+        {"clip_fraction", last_.clip_fraction},
+        {"grad_norm", last_.grad_norm},
+        {"explained_variance", last_.explained_variance},
+        {"line_search_steps", static_cast<double>(last_.line_search_steps)},
+        {"step_accepted", last_.step_accepted ? 1.0 : 0.0},
+        {"mean_training_reward", mean_training_reward_},
+        {"mean_dense_reward", mean_dense_reward_},
+        {"mean_bonus", mean_bonus_},
+        {"lambda1", lambda1_},
+        {"mean_policy_lag", mean_lag_},
+        {"stale_chunks", static_cast<double>(cc.stale_chunks)},
+        {"stale_steps", static_cast<double>(cc.stale_steps)},
+        {"overflow_chunks", static_cast<double>(cc.overflow_chunks)},
+        {"ignored_chunks", static_cast<double>(cc.ignored_chunks)},
+        {"rejected_samples", static_cast<double>(rejects_.Total())},
+        {"weights_published", static_cast<double>(published_)},
+        {"nonfinite_updates", static_cast<double>(nonfinite_)},
+        {"paused", paused_ ? 1.0 : 0.0},
+    };
+    if (local_d_) {
+      extra.push_back({"discriminator_loss", d_report_.loss});
+      extra.push_back({"discriminator_expert_accuracy", d_report_.expert_accuracy});
+      extra.push_back({"discriminator_policy_accuracy", d_report_.policy_accuracy});
+    }
+    if (follower_) {
+      // The warning: 1 while training goes on with old weights of a dead or silent discriminator.
+      extra.push_back({"discriminator_stale", follower_->stale() ? 1.0 : 0.0});
+      extra.push_back({"discriminator_alive", follower_->alive() ? 1.0 : 0.0});
+      extra.push_back({"discriminator_age_s", follower_->age_s()});
+      extra.push_back({"discriminator_loads", static_cast<double>(follower_->loads())});
+      extra.push_back({"shaping_active", shaped_ ? 1.0 : 0.0});
+    }
+    extra_.resize(extra.size());
+    for (size_t i = 0; i < extra.size(); ++i) {
+      dds::SetString(extra_[i].name, extra[i].first);
+      extra_[i].value = extra[i].second;
+    }
+    dds::Borrow(s.extra, extra_);
+    stats_writer_.Write(s);
+  }
+
+  void Checkpoint() {
+    last_checkpoint_ = Clock::now();
+    if (settings_.checkpoint_path.empty()) return;
+    try {
+      PayloadWriter w;
+      w.Put<uint64_t>(counters_.policy_version);
+      w.Put<uint64_t>(counters_.env_steps);
+      w.Put<uint64_t>(counters_.iterations);
+      w.PutBytes(agent_.SaveState());
+      const auto dir = std::filesystem::path(settings_.checkpoint_path).parent_path();
+      std::error_code ec;
+      if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+      WriteChecksummedFile(settings_.checkpoint_path, kMagic, kFormat, w.str());
+    } catch (const Error& e) {
+      spdlog::error("learner checkpoint failed: {}", e.what());
+    }
+  }
+
+  void Resume() {
+    const std::string& path = settings_.checkpoint_path;
+    if (path.empty() || !std::filesystem::exists(path)) {
+      spdlog::warn("--resume: no checkpoint at '{}', starting fresh", path);
+      return;
+    }
+    const std::string payload = ReadChecksummedFile(path, kMagic, kFormat);
+    PayloadReader r(payload, path);
+    counters_.policy_version = r.Get<uint64_t>();
+    counters_.env_steps = r.Get<uint64_t>();
+    counters_.iterations = r.Get<uint64_t>();
+    const std::string state = r.GetBytes();
+    if (!r.done()) throw Error(ErrorCode::kCorrupt, path + ": trailing bytes after the learner state");
+    agent_.LoadState(state, path);
+    spdlog::info("resumed {} at policy v{}, {} iterations, {} env steps from {}", settings_.algorithm,
+                 counters_.policy_version, counters_.iterations, counters_.env_steps, path);
+  }
+
+  dds::Node& node_;
+  Config config_;
+  OnPolicySettings settings_;
+  envs::EnvSpec spec_;
+  OnPolicyAgent agent_;
+  dds::RejectCounters rejects_;
+  runtime::RunConfigPublisher run_config_;
+  dds::Writer<dds::PolicyWeights> weights_writer_;
+  dds::Writer<dds::LearnerStats> stats_writer_;
+  runtime::ControlListener control_;
+  std::unique_ptr<ChunkCollector> collector_;
+  std::unique_ptr<shaping::DiscriminatorModel> model_;
+  std::unique_ptr<shaping::DiscriminatorFollower> follower_;
+  std::unique_ptr<discriminator::DiscriminatorTrainer> local_d_;
+  int local_updates_ = 0;
+  RolloutBatch batch_;
+  runtime::Ticker stats_ticker_;
+  runtime::RateMeter rate_;
+  OnPolicyCounters counters_;
+  UpdateReport last_;
+  discriminator::TrainReport d_report_;
+  double mean_bonus_ = 0, lambda1_ = 0, mean_lag_ = 0, mean_training_reward_ = 0, mean_dense_reward_ = 0;
+  double wait_s_ = 0;
+  uint64_t discriminator_version_ = 0, published_ = 0, nonfinite_ = 0;
+  bool paused_ = false, warned_stale_ = false, shaped_ = false;
+  Clock::time_point start_, last_checkpoint_, last_batch_ = Clock::now();
+  std::vector<float> values_, mean_, var_;
+  std::string layout_;
+  std::vector<dds::NamedValue> extra_;
+};
+
+}  // namespace
+
+OnPolicyCounters RunOnPolicyLearner(dds::Node& node, const Config& config, bool resume) {
+  Learner learner(node, config, resume);
+  return learner.Run();
+}
+
+}  // namespace apprentice::learner::pofd
