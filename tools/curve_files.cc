@@ -1,5 +1,6 @@
 #include "tools/curve_files.h"
 
+#include <iomanip>
 #include <sstream>
 
 #include "core/common/error.h"
@@ -10,6 +11,7 @@ RowLog::RowLog(const std::string& csv_path, const std::string& jsonl_path) {
   if (!csv_path.empty()) {
     csv_.open(csv_path);
     if (!csv_) throw Error(ErrorCode::kIo, csv_path + ": cannot open for writing");
+    csv_ << std::setprecision(12);  // counts stay exact (env steps reach millions)
     const auto cols = RowColumns();
     for (size_t i = 0; i < cols.size(); ++i) csv_ << (i ? "," : "") << cols[i];
     csv_ << "\n" << std::flush;
@@ -17,6 +19,7 @@ RowLog::RowLog(const std::string& csv_path, const std::string& jsonl_path) {
   if (!jsonl_path.empty()) {
     jsonl_.open(jsonl_path);
     if (!jsonl_) throw Error(ErrorCode::kIo, jsonl_path + ": cannot open for writing");
+    jsonl_ << std::setprecision(12);
   }
 }
 

@@ -15,6 +15,8 @@ class InvertedPendulum final : public MujocoEnv {
   explicit InvertedPendulum(const Config& config = Config());
   InvertedPendulum(const Config& config, LoadedModel model);
   std::unique_ptr<Env> Clone() const override;
+  // The pole's hinge angle (rad, 0 = upright), for sparse variants.
+  double pole_angle() const { return data()->qpos[hinge_.qpos]; }
 
  private:
   void ResetState(Rng& rng) override;

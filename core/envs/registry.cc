@@ -1,5 +1,7 @@
 #include "core/envs/registry.h"
 
+#include <cmath>
+
 #include <string>
 #include <utility>
 
@@ -64,6 +66,16 @@ std::unique_ptr<Env> CartPoleSparse2(const Config& config) {
                                         config.Get<int>("sparse_steps", 200), "cartpole-sparse2");
 }
 
+// TYPE2 on InvertedPendulum: +1 once the pole has stayed within ±0.2 rad (where the task would
+// otherwise terminate) for sparse_steps consecutive steps; a random policy lasts ~10 steps.
+std::unique_ptr<Env> InvertedPendulumSparse2(const Config& config) {
+  Probe up = [](const Env& env) {
+    return std::abs(static_cast<const InvertedPendulum&>(env).pole_angle()) <= 0.2 ? 1.0 : 0.0;
+  };
+  return std::make_unique<StayUpSparse>(std::make_unique<InvertedPendulum>(config), up,
+                                        config.Get<int>("sparse_steps", 200), "inverted-pendulum-sparse2");
+}
+
 std::unique_ptr<Env> DoublePendulumSparse4(const Config& config) {
   Probe cos_theta1 = [](const Env& env) {
     return static_cast<const InvertedDoublePendulum&>(env).cos_first_angle();
@@ -119,6 +131,8 @@ std::span<const TaskEntry> Tasks() {
       {"inverted-double-pendulum-sparse4", "TYPE4: +1 while cos θ1 > 0.89 (sparse_threshold)",
        DoublePendulumSparse4},
       {"cartpole-sparse2", "TYPE2: +1 once up for 200 steps (sparse_steps)", CartPoleSparse2},
+      {"inverted-pendulum-sparse2", "TYPE2: +1 once the pole stayed up 200 steps (sparse_steps)",
+       InvertedPendulumSparse2},
       {"mountaincar-sparse1", "TYPE1: +1 and done at the goal", MountainCarSparse1},
       {"reacher-sparse1",
        "TYPE1: +1 and done within 0.01 for 5 steps (sparse_threshold, "

@@ -19,8 +19,9 @@ actor: {envs: 2, chunk_length: 16, stats_period_s: 0.5}
 evaluator: {episodes: 2}
 replay:
   tables:
-    prioritized: {capacity: 20000, min_size_to_sample: 200}
-learner: {batch_size: 32, publish_every: 20, warmup_steps: 200}
+    prioritized: {enabled: false}
+    uniform: {enabled: true, capacity: 20000, min_size_to_sample: 200, max_chunk_steps: 16}
+learner: {batch_size: 32, publish_every: 20, critic: {hidden: [32, 32]}}
 YAML
 scripts/launch_cluster.sh --no-setup --config "$cfg" --cores 1 --actors-per-core 2 --seconds 45 >"$log" 2>&1 &
 launcher=$!

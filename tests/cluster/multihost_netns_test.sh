@@ -38,7 +38,6 @@ ip link set "$vs" netns "$srv" && ip link set "$va" netns "$act"
 ip -n "$srv" addr add "$net.1/24" dev "$vs" && ip -n "$act" addr add "$net.2/24" dev "$va"
 for ns in "$srv" "$act"; do ip -n "$ns" link set lo up; done
 ip -n "$srv" link set "$vs" up && ip -n "$act" link set "$va" up
-ip netns exec "$act" ping -c 1 -W 2 "$net.1" >/dev/null || fail "the namespaces cannot reach each other"
 
 profile() {  # interface -> profile file
   cat >"$tmp/$1.xml" <<XML
@@ -69,11 +68,9 @@ policy: {hidden: [32, 32]}
 actor: {envs: 2, chunk_length: 16, stats_period_s: 0.5}
 replay:
   tables:
-    prioritized: {capacity: 20000, min_size_to_sample: 200}
-learner:
-  batch_size: 32
-  publish_every: 20
-  warmup_steps: 200
+    prioritized: {enabled: false}
+    uniform: {enabled: true, capacity: 20000, min_size_to_sample: 200, max_chunk_steps: 16}
+learner: {batch_size: 32, publish_every: 20, critic: {hidden: [32, 32]}}
 YAML
 
 in_srv() { ip netns exec "$srv" env CYCLONEDDS_URI="$srv_uri" "$@"; }

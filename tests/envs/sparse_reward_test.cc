@@ -113,7 +113,8 @@ TEST(SparseVariantsTest, DenseRewardMatchesThePlainTask) {
        {std::pair{"hopper-sparse3", "hopper"}, std::pair{"halfcheetah-sparse3", "halfcheetah"},
         std::pair{"inverted-double-pendulum-sparse4", "inverted-double-pendulum"},
         std::pair{"reacher-sparse1", "reacher"}, std::pair{"cartpole-sparse2", "cartpole"},
-        std::pair{"mountaincar-sparse1", "mountaincar"}}) {
+        std::pair{"mountaincar-sparse1", "mountaincar"},
+        std::pair{"inverted-pendulum-sparse2", "inverted-pendulum"}}) {
     SCOPED_TRACE(sparse);
     auto a = MakeEnv(sparse);
     auto b = MakeEnv(dense);
@@ -199,6 +200,20 @@ TEST(SparseVariantsTest, CartPoleSparse2PaysAfterTheConfiguredStepsUp) {
   EXPECT_EQ(steps[4].result.reward, 1.0);
   EXPECT_EQ(steps[5].result.reward, 0.0);
   EXPECT_EQ(steps[4].result.dense_reward, 1.0);
+}
+
+TEST(SparseVariantsTest, InvertedPendulumSparse2PaysOnceAfterTheConfiguredStepsUp) {
+  auto env = MakeEnv("inverted-pendulum-sparse2", testing::YamlConfig("sparse_steps: 3"));
+  std::vector<float> obs(4), zero(1, 0.0f);
+  env->Reset(0, obs);
+  std::vector<double> rewards;
+  for (int t = 0; t < 6; ++t) {  // zero force keeps the pole up for far more than 6 steps
+    const auto r = env->Step(zero, obs);
+    ASSERT_FALSE(r.terminated);
+    rewards.push_back(r.reward);
+    EXPECT_EQ(r.dense_reward, 1.0);
+  }
+  EXPECT_EQ(rewards, (std::vector<double>{0, 0, 1, 0, 0, 0}));
 }
 
 TEST(SparseVariantsTest, DoublePendulumSparse4FollowsCosTheta1) {

@@ -47,6 +47,7 @@ constexpr Dims kDims[] = {
     {"halfcheetah-sparse3", 17, 6, 1000, -1, 1},
     {"inverted-double-pendulum-sparse4", 9, 1, 1000, -1, 1},
     {"cartpole-sparse2", 4, 1, 500, -1, 1},
+    {"inverted-pendulum-sparse2", 4, 1, 1000, -3, 3},
     {"mountaincar-sparse1", 2, 1, 200, -1, 1},
     {"reacher-sparse1", 10, 2, 50, -1, 1},
     {"peg-insertion", 26, 7, 250, -1, 1},
