@@ -72,7 +72,10 @@ void SampleClient::Close() {
 
 SampleClientCounters SampleClient::counters() const {
   std::lock_guard lock(mu_);
-  return counters_;
+  SampleClientCounters c = counters_;
+  c.in_flight = in_flight_.size();
+  c.ready = ready_.size();
+  return c;
 }
 
 double SampleClient::wait_seconds() const {
@@ -138,7 +141,9 @@ void SampleClient::Loop() {
           ++it;
         }
       }
-      const bool server_there = writer.MatchedReaders() > 0;
+      const int matched = writer.MatchedReaders();
+      counters_.matched_servers = matched;
+      const bool server_there = matched > 0;
       while (server_there && bad_request_.empty() &&
              static_cast<int>(in_flight_.size() + ready_.size()) < options_.prefetch) {
         dds::SampleRequest req{};
@@ -164,6 +169,10 @@ void SampleClient::Loop() {
     if (!reader.Wait(std::chrono::milliseconds(20))) continue;
     bool backoff = false;
     reader.Take([&](const dds::SampleReply& r) {
+      {
+        std::lock_guard lock(mu_);
+        ++counters_.replies_seen;
+      }
       if (dds::GetString(r.requester_id) != me) return;
       if (!validator.Accept(r)) {
         std::lock_guard lock(mu_);

@@ -53,6 +53,10 @@ struct SampleClientCounters {
   uint64_t ignored = 0;    // replies to unknown or superseded requests
   uint64_t rejected = 0;   // malformed replies (validation)
   uint64_t shutting_down = 0;
+  uint64_t replies_seen = 0;  // every reply on the topic (any requester)
+  uint64_t in_flight = 0;  // now: requests awaiting a reply
+  uint64_t ready = 0;      // now: batches waiting to be taken
+  int matched_servers = 0; // now: readers matched on the request topic
 };
 
 enum class NextStatus { kOk, kTimeout, kBadRequest, kClosed };

@@ -261,9 +261,11 @@ class DdpgfdLearner {
     };
     stats_.Publish(f);
     if (final || ++stats_count_ % 10 == 0)
-      spdlog::info("updates {} ({:.0f}/s) env steps {} v{} critic {:.4g} actor {:.4g} Q {:.3g} |td| {:.3g} wait {:.0f}%",
+      spdlog::info("updates {} ({:.0f}/s) env steps {} v{} critic {:.4g} actor {:.4g} Q {:.3g} |td| {:.3g} wait {:.0f}% "
+                   "[requests {} ok {} not ready {} lost {} ignored {} rejected {} seen {} in flight {} servers {}]",
                    f.updates, f.updates_per_s, f.env_steps, f.policy_version, f.critic_loss, f.actor_loss, f.mean_q,
-                   f.mean_abs_td_error, 100 * f.sample_wait_fraction);
+                   f.mean_abs_td_error, 100 * f.sample_wait_fraction, c.requests, c.ok, c.not_ready, c.lost, c.ignored, c.rejected, c.replies_seen,
+                   c.in_flight, c.matched_servers);
   }
 
   void WriteCheckpoint() {

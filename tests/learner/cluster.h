@@ -52,8 +52,11 @@ class Cluster {
   void Keep() { keep_ = true; }
 
   // Starts program with the run's config and extra arguments; output goes to <dir>/<name>.log.
-  void Start(const std::string& name, const std::string& program, const std::vector<std::string>& args) {
-    std::string cmd = "exec '" + program + "' --config '" + config_ + "' --id " + name;
+  // nice_level > 0 lowers the process's CPU priority (actors would otherwise take the cores the
+  // learner needs on a small machine).
+  void Start(const std::string& name, const std::string& program, const std::vector<std::string>& args,
+             int nice_level = 0) {
+    std::string cmd = "exec " + (nice_level > 0 ? "nice -n " + std::to_string(nice_level) + " " : std::string()) + "'" + program + "' --config '" + config_ + "' --id " + name;
     for (const auto& a : args) cmd += " '" + a + "'";
     cmd += " >'" + Log(name) + "' 2>&1";
     order_.push_back(name);

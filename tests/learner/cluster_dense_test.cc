@@ -1,0 +1,62 @@
+// The first complete loop over the REAL multi-process cluster: apprentice-replay-server,
+// apprentice-actor, the evaluator (apprentice-actor --eval) and apprentice-learner as child
+// processes on loopback DDS with a unique run id. TD3 on dense InvertedPendulum: the evaluation
+// return must rise far above the initial/random policy's (2 to 10). Prints the figures (returns,
+// env steps, wall time, updates/s).
+#include <gtest/gtest.h>
+
+#include "tests/learner/cluster_run.h"
+
+namespace apprentice::learner {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Cluster;
+using testing::EvalTracker;
+using testing::Observed;
+
+TEST(Cluster, DenseInvertedPendulumLearns) {
+  Cluster c("learner-ip", R"(dds: {domain: 0}
+task: {name: inverted-pendulum}
+algorithm: td3
+policy: {hidden: [64, 64]}
+actor: {envs: 4, chunk_length: 16, noise: {type: gaussian, scale: 0.1}}
+evaluator: {episodes: 3}
+replay:
+  obs_dim: 4
+  act_dim: 1
+  max_request_wait_ms: 500
+  tables:
+    prioritized: {enabled: false}
+    uniform:
+      enabled: true
+      capacity: 200000
+      min_size_to_sample: 1000
+      samples_per_insert: 0         # see the report: a blocked insert stalls the server's DDS input
+      max_chunk_steps: 16
+      max_batch_size: 256
+learner:
+  batch_size: 128
+  critic: {hidden: [64, 64]}
+  actor_lr: 1e-3
+  critic_lr: 1e-3
+  publish_every: 100
+  checkpoint: {every_s: 0}
+)");
+  dds::Node node({0, c.run(), "test-observer"});
+  testing::StartCluster(c, 1);
+  Observed o;
+  const double wall = testing::Watch(node, o, 150s, [](const Observed& o) {
+    return o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; }) >= 500;
+  });
+  const double best = o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; });
+  testing::Report("dense_inverted_pendulum_td3", o, wall, best);
+  EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
+  EXPECT_TRUE(std::filesystem::exists(c.dir() / "checkpoints" / "learner.ckpt"));
+  // Random actions keep the pole up for about 5–10 steps; a learning loop gets far beyond.
+  EXPECT_GE(best, 100.0) << c.Logs();
+  EXPECT_GT(o.policy_version, 1u);
+}
+
+}  // namespace
+}  // namespace apprentice::learner
