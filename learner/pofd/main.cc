@@ -20,7 +20,11 @@ int main(int argc, char** argv) {
   runtime::AddCommonOptions(app, common);
   bool resume = false;
   app.add_flag("--resume", resume, "continue from learner.checkpoint.path (networks, optimisers, normaliser, version)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; every usage error is 2
+  }
   try {
     InitLogging("learner", common.log_level);
     InstallTerminationHandlers();
