@@ -1,12 +1,13 @@
-# DDPG baseline on the sparse pendulum task (TYPE4 InvertedDoublePendulum, see
-# inverted-pendulum-sparse-ddpgfd.yaml for why): no demonstrations, uniform replay, 1-step.
+# DDPG baseline on sparse InvertedPendulum (TYPE2: +1 once the pole has stayed up for 200
+# consecutive steps; core/envs 'inverted-pendulum-sparse2'). No demonstrations, uniform replay,
+# 1-step targets.
 run:
   name: inverted-pendulum-sparse-ddpg
   seed: 1
 dds: {domain: 0}
 task:
-  name: inverted-double-pendulum-sparse4
-  sparse_threshold: 0.89
+  name: inverted-pendulum-sparse2
+  sparse_steps: 200
 algorithm: ddpg
 policy:
   hidden: [256, 256]
@@ -17,9 +18,9 @@ actor:
   noise: {type: gaussian, scale: 0.1}
 evaluator: {episodes: 5}
 replay:
-  obs_dim: 9
+  obs_dim: 4
   act_dim: 1
-  task: inverted-double-pendulum-sparse4
+  task: inverted-pendulum-sparse2
   checkpoint: {every_s: 300}
   tables:
     prioritized: {enabled: false}

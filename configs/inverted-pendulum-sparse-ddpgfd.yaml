@@ -1,16 +1,16 @@
-# DDPGfD on the sparse pendulum task. The registry has no sparse single InvertedPendulum yet, so
-# this uses POfD's TYPE4 sparse InvertedDoublePendulum (+1 while cos θ1 > 0.89), the sparse
-# pendulum task core/envs offers. Demonstrations: demos/inverted-double-pendulum-sparse4.h5.
+# DDPGfD on sparse InvertedPendulum (TYPE2: +1 once the pole has stayed up for 200
+# consecutive steps; core/envs 'inverted-pendulum-sparse2'). Demonstrations:
+# demos/inverted-pendulum-sparse2.h5.
 run:
   name: inverted-pendulum-sparse-ddpgfd
   seed: 1
 dds: {domain: 0}
 task:
-  name: inverted-double-pendulum-sparse4
-  sparse_threshold: 0.89
+  name: inverted-pendulum-sparse2
+  sparse_steps: 200
 algorithm: ddpgfd
 demos:
-  path: demos/inverted-double-pendulum-sparse4.h5
+  path: demos/inverted-pendulum-sparse2.h5
 policy:
   hidden: [256, 256]
   activation: relu
@@ -21,10 +21,10 @@ actor:
   noise: {type: gaussian, scale: 0.1}
 evaluator: {episodes: 5}
 replay:
-  obs_dim: 9
+  obs_dim: 4
   act_dim: 1
-  task: inverted-double-pendulum-sparse4
-  demos: demos/inverted-double-pendulum-sparse4.h5
+  task: inverted-pendulum-sparse2
+  demos: demos/inverted-pendulum-sparse2.h5
   checkpoint: {every_s: 300}
   tables:
     prioritized:
