@@ -26,7 +26,11 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", options.resume, "continue from discriminator.checkpoint.path");
   app.add_option("--config-wait", config_wait_s,
                  "without --config: seconds to wait for the run config topic (needs --run)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; every usage error is 2
+  }
   try {
     InitLogging("discriminator", common.log_level);
     InstallTerminationHandlers();
