@@ -4,7 +4,7 @@
 # Builds tests/nets/nets_bench into build/ (NETS_BENCH_BUILD overrides), then alternates rounds of
 # nets_bench (sgemm peak, DDPG, PPO) and scripts/bench/nets_torch.py (the same updates in
 # PyTorch) so both see the same machine load; every figure is the median over rounds of medians
-# of repeats. ddpg_ratio_vs_torch compares against the PyTorch update that does the same work
+# of repeats (the sgemm peak: the best round). ddpg_ratio_vs_torch compares against the PyTorch update that does the same work
 # (critic frozen during the actor step); the CleanRL-style ratio is printed beside it.
 # gflops_fraction_of_sgemm = GEMM flops of one DDPG update * updates/s / sgemm peak.
 set -euo pipefail
@@ -50,6 +50,7 @@ for path in sys.argv[1:]:
         except ValueError:
             vals[key] = [value]
 m = {k: statistics.median(v) if isinstance(v[0], float) else v[0] for k, v in vals.items()}
+m["sgemm_gflops"] = max(vals["sgemm_gflops"])  # a peak: the best round
 ddpg, ppo = m["ddpg_updates_per_s"], m["ppo_updates_per_s"]
 t_ddpg, t_ddpg_cleanrl = m["torch_ddpg_frozen_critic_updates_per_s"], m["torch_ddpg_updates_per_s"]
 t_ppo = m["torch_ppo_updates_per_s"]

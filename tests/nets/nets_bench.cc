@@ -1,5 +1,5 @@
 // Benchmark of apprentice::nets for scripts/bench/nets.sh, single-threaded:
-//   sgemm  the machine's single-core sgemm peak (cblas_sgemm, 1024^3, column-major)
+//   sgemm  the machine's single-core sgemm peak (cblas_sgemm, 1024^3, column-major; best repeat)
 //   ddpg   one DDPG update, batch 256, 256-256 actor and critic, Hopper sizes (obs 11, act 3):
 //          critic step on the TD target of the target nets, actor step through grad_a Q,
 //          Polyak updates of both targets
@@ -38,8 +38,8 @@ Matrix Random(int rows, int cols, std::mt19937_64& rng) {
   return m;
 }
 
-// Median over repeats of (calls per second), each repeat sized to ~seconds.
-double Rate(const std::function<void()>& fn, double seconds, int repeats) {
+// Median (or, with best, the maximum) over repeats of calls per second, each repeat ~seconds.
+double Rate(const std::function<void()>& fn, double seconds, int repeats, bool best = false) {
   for (int i = 0; i < 3; ++i) fn();
   int n = 1;
   double dt = 0;
@@ -58,7 +58,7 @@ double Rate(const std::function<void()>& fn, double seconds, int repeats) {
     rates.push_back(n / std::chrono::duration<double>(Clock::now() - t0).count());
   }
   std::sort(rates.begin(), rates.end());
-  return rates[rates.size() / 2];
+  return best ? rates.back() : rates[rates.size() / 2];
 }
 
 struct Ddpg {
@@ -165,7 +165,7 @@ double SgemmPeak(int n, double seconds, int repeats) {
         cblas_sgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, n, 1.0f, a.data(), n, b.data(),
                     n, 0.0f, c.data(), n);
       },
-      seconds, repeats);
+      seconds, repeats, /*best=*/true);  // a peak: other load on the core only lowers it
   return rate * 2.0 * n * n * n / 1e9;
 }
 
