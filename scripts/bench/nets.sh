@@ -2,10 +2,11 @@
 # nets: DDPG (256-256, batch 256) and PPO (64-64, batch 64) updates/s vs PyTorch CPU, 1 thread; sgemm peak
 #
 # Builds tests/nets/nets_bench into build/ (NETS_BENCH_BUILD overrides), then alternates rounds of
-# nets_bench (sgemm peak, DDPG, PPO) and scripts/bench/nets_torch.py (the same updates in
-# PyTorch) so both see the same machine load; every figure is the median over rounds of medians
-# of repeats (the sgemm peak: the best round). ddpg_ratio_vs_torch compares against the PyTorch update that does the same work
-# (critic frozen during the actor step); the CleanRL-style ratio is printed beside it.
+# nets_bench (sgemm peak, DDPG, PPO, batch-1 inference) and scripts/bench/nets_torch.py (the same
+# updates in PyTorch) so both see the same machine load. Every rate is the median over rounds of
+# medians of repeats; the sgemm peak is the best round. ddpg_ratio_vs_torch compares against the
+# PyTorch update that does the same work (critic frozen during the actor step); the CleanRL-style
+# ratio is printed beside it.
 # gflops_fraction_of_sgemm = GEMM flops of one DDPG update * updates/s / sgemm peak.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
