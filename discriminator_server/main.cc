@@ -4,8 +4,9 @@
 // Checkpoints (<run.dir>/checkpoints/discriminator.ckpt) periodically, on SIGTERM/SIGINT, on the
 // "checkpoint" control command and at exit.
 // Exit codes: 0 ok, 1 runtime failure, 2 usage or config error (bad demonstrations included).
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "core/common/error.h"
 #include "core/common/logging.h"
@@ -38,15 +39,18 @@ int main(int argc, char** argv) {
     std::unique_ptr<dds::Node> node;
     if (!common.config_path.empty()) {
       config = runtime::LoadConfig(common);
-      node = std::make_unique<dds::Node>(dds::NodeOptions{runtime::DomainId(config), runtime::RunName(config),
-                                                          runtime::SenderId(common, "discriminator")});
-    } else {
-      if (common.run_name.empty()) throw Error(ErrorCode::kConfig, "the discriminator needs --config FILE or --run NAME");
       node = std::make_unique<dds::Node>(
-          dds::NodeOptions{common.domain.value_or(0), common.run_name, runtime::SenderId(common, "discriminator")});
+          dds::NodeOptions{runtime::DomainId(config), runtime::RunName(config),
+                           runtime::SenderId(common, "discriminator")});
+    } else {
+      if (common.run_name.empty())
+        throw Error(ErrorCode::kConfig, "the discriminator needs --config FILE or --run NAME");
+      node = std::make_unique<dds::Node>(dds::NodeOptions{
+          common.domain.value_or(0), common.run_name, runtime::SenderId(common, "discriminator")});
       auto received = runtime::WaitForRunConfig(
           *node, std::chrono::milliseconds(static_cast<int64_t>(config_wait_s * 1000)));
-      if (!received) throw Error(ErrorCode::kTimeout, "no run config for run '" + common.run_name + "'");
+      if (!received)
+        throw Error(ErrorCode::kTimeout, "no run config for run '" + common.run_name + "'");
       config = *received;
       runtime::ApplyCommandLine(common, config);
     }

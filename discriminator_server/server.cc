@@ -1,18 +1,18 @@
 #include "discriminator_server/server.h"
 
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "core/common/checksummed_file.h"
 #include "core/common/error.h"
 #include "core/common/signals.h"
-#include "core/demos/reader.h"
 #include "core/dds/reader.h"
 #include "core/dds/sequence.h"
 #include "core/dds/validation.h"
 #include "core/dds/writer.h"
+#include "core/demos/reader.h"
 #include "core/envs/registry.h"
 #include "core/nets/serialisation.h"
 #include "core/runtime/control_listener.h"
@@ -37,12 +37,14 @@ class Server {
         weights_writer_(node),
         stats_writer_(node),
         control_(node, "discriminator", &rejects_),
-        stats_ticker_(std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))) {
-    spdlog::info("discriminator: task {} (obs {}, act {}), {} expert pairs from {}, window {}, rounds of {} "
-                 "updates every {} steps, batch {}, λ1 {} (w_env {})",
-                 settings_.task, env_.obs_dim, env_.act_dim, trainer_.expert_pairs(), settings_.demos_path,
-                 settings_.window_steps, settings_.updates_per_round, settings_.round_steps, settings_.batch_size,
-                 settings_.shaping.At(0).lambda1, settings_.shaping.env_weight);
+        stats_ticker_(
+            std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))) {
+    spdlog::info(
+        "discriminator: task {} (obs {}, act {}), {} expert pairs from {}, window {}, rounds of {} "
+        "updates every {} steps, batch {}, λ1 {} (w_env {})",
+        settings_.task, env_.obs_dim, env_.act_dim, trainer_.expert_pairs(), settings_.demos_path,
+        settings_.window_steps, settings_.updates_per_round, settings_.round_steps,
+        settings_.batch_size, settings_.shaping.At(0).lambda1, settings_.shaping.env_weight);
     if (options.resume) Resume();
   }
 
@@ -64,16 +66,19 @@ class Server {
       }
       if (stats_ticker_.Due()) PublishStats();
       if (settings_.checkpoint_every_s > 0 &&
-          Clock::now() - last_checkpoint_ > std::chrono::duration<double>(settings_.checkpoint_every_s))
+          Clock::now() - last_checkpoint_ >
+              std::chrono::duration<double>(settings_.checkpoint_every_s))
         Checkpoint();
       if (settings_.max_updates > 0 && trainer_.updates() >= settings_.max_updates) stop = true;
     }
     PublishStats();
     Checkpoint();
     weights_writer_.WaitForAcks(std::chrono::seconds(1));
-    spdlog::info("discriminator stopping: v{}, {} updates, {} policy steps ({} chunks, {} ignored, {} rejected)",
-                 version_, trainer_.updates(), counters_.steps, counters_.chunks, counters_.ignored_chunks,
-                 counters_.rejected_chunks);
+    spdlog::info(
+        "discriminator stopping: v{}, {} updates, {} policy steps ({} chunks, {} ignored, {} "
+        "rejected)",
+        version_, trainer_.updates(), counters_.steps, counters_.chunks, counters_.ignored_chunks,
+        counters_.rejected_chunks);
     return counters_;
   }
 
@@ -100,12 +105,13 @@ class Server {
     do {
       const uint64_t before = chunk_validator_.rejected();
       taken = chunk_reader_.TakeValid(chunk_validator_, [&](const dds::TrajectoryChunk& c) {
-        if ((c.evaluation && !settings_.use_evaluation_chunks) || c.policy_version < settings_.min_policy_version) {
+        if ((c.evaluation && !settings_.use_evaluation_chunks) ||
+            c.policy_version < settings_.min_policy_version) {
           ++counters_.ignored_chunks;
           return;
         }
-        trainer_.AddPolicySteps(dds::View(c.observations), dds::View(c.actions), dds::View(c.rewards),
-                                static_cast<int>(c.num_steps));
+        trainer_.AddPolicySteps(dds::View(c.observations), dds::View(c.actions),
+                                dds::View(c.rewards), static_cast<int>(c.num_steps));
         ++counters_.chunks;
         counters_.steps += c.num_steps;
         new_steps_ += c.num_steps;
@@ -224,7 +230,8 @@ class Server {
 
 }  // namespace
 
-void SaveDiscriminatorCheckpoint(const DiscriminatorTrainer& trainer, uint64_t version, const std::string& path) {
+void SaveDiscriminatorCheckpoint(const DiscriminatorTrainer& trainer, uint64_t version,
+                                 const std::string& path) {
   PayloadWriter w;
   w.Put<uint64_t>(version);
   w.PutBytes(trainer.SaveState());
@@ -239,12 +246,14 @@ uint64_t LoadDiscriminatorCheckpoint(DiscriminatorTrainer& trainer, const std::s
   PayloadReader r(payload, path);
   const uint64_t version = r.Get<uint64_t>();
   const std::string state = r.GetBytes();
-  if (!r.done()) throw Error(ErrorCode::kCorrupt, path + ": trailing bytes after the discriminator state");
+  if (!r.done())
+    throw Error(ErrorCode::kCorrupt, path + ": trailing bytes after the discriminator state");
   trainer.LoadState(state, path);
   return version;
 }
 
-ServerCounters RunDiscriminatorServer(dds::Node& node, const Config& config, const ServerOptions& options) {
+ServerCounters RunDiscriminatorServer(dds::Node& node, const Config& config,
+                                      const ServerOptions& options) {
   Server server(node, config, options);
   return server.Run();
 }

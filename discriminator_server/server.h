@@ -35,10 +35,12 @@ struct ServerCounters {
 
 // Runs until SIGINT/SIGTERM, a STOP command or discriminator.max_updates. Throws
 // apprentice::Error (kConfig, kDataFile for the demonstrations, kCorrupt for a bad checkpoint).
-ServerCounters RunDiscriminatorServer(dds::Node& node, const Config& config, const ServerOptions& options);
+ServerCounters RunDiscriminatorServer(dds::Node& node, const Config& config,
+                                      const ServerOptions& options);
 
 // Writes / reads the trainer's checkpoint file (core/common/checksummed_file, magic "APDISCK1").
-void SaveDiscriminatorCheckpoint(const DiscriminatorTrainer& trainer, uint64_t version, const std::string& path);
+void SaveDiscriminatorCheckpoint(const DiscriminatorTrainer& trainer, uint64_t version,
+                                 const std::string& path);
 // Returns the stored weights version.
 uint64_t LoadDiscriminatorCheckpoint(DiscriminatorTrainer& trainer, const std::string& path);
 

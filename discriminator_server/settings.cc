@@ -47,8 +47,10 @@ DiscriminatorSettings ReadDiscriminatorSettings(const Config& config) {
   s.seed = d.Get<uint64_t>("seed", config.Get<uint64_t>("run.seed", 1));
   s.shaping = shaping::ReadShapingSettingsFor(config);
 
-  if (s.demos_path.empty()) Bad(d, "demos", "no demonstrations: set demos.path (or discriminator.demos)");
-  if (!(s.learning_rate > 0) || !std::isfinite(s.learning_rate)) Bad(d, "learning_rate", "must be > 0");
+  if (s.demos_path.empty())
+    Bad(d, "demos", "no demonstrations: set demos.path (or discriminator.demos)");
+  if (!(s.learning_rate > 0) || !std::isfinite(s.learning_rate))
+    Bad(d, "learning_rate", "must be > 0");
   if (!(s.weight_decay >= 0)) Bad(d, "weight_decay", "must be >= 0");
   if (!(s.entropy_weight >= 0)) Bad(d, "entropy_weight", "must be >= 0");
   if (!(s.grad_clip >= 0)) Bad(d, "grad_clip", "must be >= 0");

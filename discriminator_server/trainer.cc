@@ -20,7 +20,8 @@ demos::DemoDataset FirstEpisodes(const demos::DemoDataset& data, int episodes) {
   out.obs_dim = data.obs_dim;
   out.act_dim = data.act_dim;
   auto take = [rows](const auto& v, size_t width) {
-    return std::remove_cvref_t<decltype(v)>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(rows * width));
+    return std::remove_cvref_t<decltype(v)>(v.begin(),
+                                            v.begin() + static_cast<std::ptrdiff_t>(rows * width));
   };
   out.observations = take(data.observations, data.obs_dim);
   out.actions = take(data.actions, data.act_dim);
@@ -30,22 +31,26 @@ demos::DemoDataset FirstEpisodes(const demos::DemoDataset& data, int episodes) {
   out.timeouts = take(data.timeouts, 1);
   out.next_observations = take(data.next_observations, data.obs_dim);
   if (data.episode_returns.size() >= static_cast<size_t>(episodes))
-    out.episode_returns.assign(data.episode_returns.begin(), data.episode_returns.begin() + episodes);
+    out.episode_returns.assign(data.episode_returns.begin(),
+                               data.episode_returns.begin() + episodes);
   return out;
 }
 
-DiscriminatorTrainer::DiscriminatorTrainer(const DiscriminatorSettings& settings, const envs::EnvSpec& env,
+DiscriminatorTrainer::DiscriminatorTrainer(const DiscriminatorSettings& settings,
+                                           const envs::EnvSpec& env,
                                            const demos::DemoDataset& expert)
     : settings_(settings),
       model_(settings.spec, env, settings.seed),
       adam_(model_.net().parameters().layout(),
             nets::AdamConfig{settings.learning_rate, 0.9f, 0.999f, 1e-8f, settings.weight_decay}),
       rng_(settings.seed * 7919u + 17u) {
-  if (expert.size() == 0) throw Error(ErrorCode::kDataFile, "discriminator: the demonstrations hold no transitions");
+  if (expert.size() == 0)
+    throw Error(ErrorCode::kDataFile, "discriminator: the demonstrations hold no transitions");
   if (expert.obs_dim != env.obs_dim || expert.act_dim != env.act_dim)
-    throw Error(ErrorCode::kDataFile, "discriminator: demonstrations of dims " + std::to_string(expert.obs_dim) +
-                                          "/" + std::to_string(expert.act_dim) + " for a task of " +
-                                          std::to_string(env.obs_dim) + "/" + std::to_string(env.act_dim));
+    throw Error(ErrorCode::kDataFile,
+                "discriminator: demonstrations of dims " + std::to_string(expert.obs_dim) + "/" +
+                    std::to_string(expert.act_dim) + " for a task of " +
+                    std::to_string(env.obs_dim) + "/" + std::to_string(env.act_dim));
   const auto n = static_cast<Eigen::Index>(expert.size());
   model_.PrepareInput(nets::ConstMatrixMap(expert.observations.data(), env.obs_dim, n),
                       nets::ConstMatrixMap(expert.actions.data(), env.act_dim, n), expert_);
@@ -58,10 +63,11 @@ void DiscriminatorTrainer::AddPolicySteps(std::span<const float> obs, std::span<
                                           std::span<const float> rewards, int steps) {
   const int n = model_.obs_dim(), m = model_.act_dim();
   if (steps <= 0) return;
-  if (obs.size() < size_t(steps) * n || act.size() < size_t(steps) * m || rewards.size() < size_t(steps))
+  if (obs.size() < size_t(steps) * n || act.size() < size_t(steps) * m ||
+      rewards.size() < size_t(steps))
     throw Error(ErrorCode::kInvalidArgument, "DiscriminatorTrainer::AddPolicySteps: short buffers");
-  model_.PrepareInput(nets::ConstMatrixMap(obs.data(), n, steps), nets::ConstMatrixMap(act.data(), m, steps),
-                      step_in_);
+  model_.PrepareInput(nets::ConstMatrixMap(obs.data(), n, steps),
+                      nets::ConstMatrixMap(act.data(), m, steps), step_in_);
   if (settings_.normalise_input) model_.normaliser().Update(step_in_);
   const size_t cap = static_cast<size_t>(window_.cols());
   for (int t = 0; t < steps; ++t) {
@@ -73,14 +79,16 @@ void DiscriminatorTrainer::AddPolicySteps(std::span<const float> obs, std::span<
   added_ += static_cast<uint64_t>(steps);
 }
 
-void DiscriminatorTrainer::Sample(const nets::Matrix& from, size_t available, int count, nets::Matrix& out,
-                                  int offset) {
+void DiscriminatorTrainer::Sample(const nets::Matrix& from, size_t available, int count,
+                                  nets::Matrix& out, int offset) {
   std::uniform_int_distribution<size_t> pick(0, available - 1);
-  for (int i = 0; i < count; ++i) out.col(offset + i) = from.col(static_cast<Eigen::Index>(pick(rng_)));
+  for (int i = 0; i < count; ++i)
+    out.col(offset + i) = from.col(static_cast<Eigen::Index>(pick(rng_)));
 }
 
 TrainReport DiscriminatorTrainer::Train(int updates) {
-  if (window_filled_ == 0) throw Error(ErrorCode::kInvalidArgument, "DiscriminatorTrainer::Train: no policy pairs");
+  if (window_filled_ == 0)
+    throw Error(ErrorCode::kInvalidArgument, "DiscriminatorTrainer::Train: no policy pairs");
   const int b = settings_.batch_size;
   const float beta = settings_.entropy_weight;
   TrainReport report;
@@ -90,7 +98,8 @@ TrainReport DiscriminatorTrainer::Train(int updates) {
     Sample(expert_, static_cast<size_t>(expert_.cols()), b, batch_, 0);
     Sample(window_, window_filled_, b, batch_, b);
     const nets::RowVector logits = model_.LogitsOfPrepared(batch_);
-    report.loss += nets::DiscriminatorLoss(logits.leftCols(b), logits.rightCols(b), d_expert_, d_agent_);
+    report.loss +=
+        nets::DiscriminatorLoss(logits.leftCols(b), logits.rightCols(b), d_expert_, d_agent_);
     d_logits_.resize(2 * b);
     d_logits_.leftCols(b) = d_expert_;
     d_logits_.rightCols(b) = d_agent_;
@@ -122,7 +131,8 @@ TrainReport DiscriminatorTrainer::Train(int updates) {
   return report;
 }
 
-DiscriminatorTrainer::RewardReport DiscriminatorTrainer::Rewards(const shaping::ShapingTerms& terms, int steps) {
+DiscriminatorTrainer::RewardReport DiscriminatorTrainer::Rewards(const shaping::ShapingTerms& terms,
+                                                                 int steps) {
   RewardReport r;
   const size_t cap = static_cast<size_t>(window_.cols());
   const size_t n = std::min(window_filled_, static_cast<size_t>(std::max(steps, 0)));
@@ -190,7 +200,8 @@ void DiscriminatorTrainer::LoadState(std::string_view payload, const std::string
   r.GetVector(norm.mean);
   r.GetVector(norm.var);
   norm.count = r.Get<double>();
-  if (!r.done()) throw Error(ErrorCode::kCorrupt, source + ": trailing bytes in the discriminator state");
+  if (!r.done())
+    throw Error(ErrorCode::kCorrupt, source + ": trailing bytes in the discriminator state");
   nets::ImportWeights(flat, model_.net().parameters());
   adam_.LoadState(opt);
   if (norm.count > 0) {

@@ -39,8 +39,8 @@ class DiscriminatorTrainer {
                        const demos::DemoDataset& expert);
 
   // Adds T policy steps (obs: T × obs_dim row-major, act: T × act_dim, rewards: T) to the window.
-  void AddPolicySteps(std::span<const float> obs, std::span<const float> act, std::span<const float> rewards,
-                      int steps);
+  void AddPolicySteps(std::span<const float> obs, std::span<const float> act,
+                      std::span<const float> rewards, int steps);
   // `updates` minibatch steps (needs a non-empty window). Throws Error(kInvalidArgument) if empty.
   TrainReport Train(int updates);
 

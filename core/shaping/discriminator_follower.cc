@@ -1,9 +1,9 @@
 #include "core/shaping/discriminator_follower.h"
 
-#include <thread>
-
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
+#include <thread>
 
 #include "core/common/error.h"
 
@@ -18,8 +18,8 @@ dds::ValidationLimits Limits(const DiscriminatorModel& model) {
 
 }  // namespace
 
-DiscriminatorFollower::DiscriminatorFollower(dds::Node& node, DiscriminatorModel& model, FollowerOptions options,
-                                             dds::RejectCounters* rejects)
+DiscriminatorFollower::DiscriminatorFollower(dds::Node& node, DiscriminatorModel& model,
+                                             FollowerOptions options, dds::RejectCounters* rejects)
     : reader_(node),
       validator_(node.run_id(), Limits(model), rejects),
       model_(model),
@@ -68,7 +68,8 @@ double DiscriminatorFollower::age_s() const {
 
 std::string DiscriminatorFollower::Describe() const {
   if (!has_weights()) return fmt::format("no discriminator weights yet ({:.1f} s)", age_s());
-  return fmt::format("discriminator v{}, {:.1f} s old{}", version_, age_s(), alive() ? "" : ", server gone");
+  return fmt::format("discriminator v{}, {:.1f} s old{}", version_, age_s(),
+                     alive() ? "" : ", server gone");
 }
 
 }  // namespace apprentice::shaping

@@ -14,19 +14,24 @@ nets::DiscriminatorSpec ReadDiscriminatorSpec(const Config& config, const envs::
   spec.act_dim = env.act_dim;
   spec.hidden = config.Get<std::vector<int>>("discriminator.hidden", spec.hidden);
   if (spec.hidden.empty())
-    throw Error(ErrorCode::kConfig, config.source() + ": field 'discriminator.hidden': needs at least one layer");
+    throw Error(ErrorCode::kConfig,
+                config.source() + ": field 'discriminator.hidden': needs at least one layer");
   for (int w : spec.hidden)
     if (w <= 0 || w > 4096)
-      throw Error(ErrorCode::kConfig, config.source() + ": field 'discriminator.hidden': widths must be in 1..4096");
+      throw Error(ErrorCode::kConfig,
+                  config.source() + ": field 'discriminator.hidden': widths must be in 1..4096");
   try {
-    spec.activation = nets::ParseActivation(config.Get<std::string>("discriminator.activation", "tanh"));
+    spec.activation =
+        nets::ParseActivation(config.Get<std::string>("discriminator.activation", "tanh"));
   } catch (const Error& e) {
-    throw Error(ErrorCode::kConfig, config.source() + ": field 'discriminator.activation': " + e.what());
+    throw Error(ErrorCode::kConfig,
+                config.source() + ": field 'discriminator.activation': " + e.what());
   }
   return spec;
 }
 
-DiscriminatorModel::DiscriminatorModel(const nets::DiscriminatorSpec& spec, const envs::EnvSpec& env, uint64_t seed)
+DiscriminatorModel::DiscriminatorModel(const nets::DiscriminatorSpec& spec,
+                                       const envs::EnvSpec& env, uint64_t seed)
     : spec_(spec),
       low_(env.act_low),
       high_(env.act_high),
@@ -41,7 +46,8 @@ DiscriminatorModel::DiscriminatorModel(const nets::DiscriminatorSpec& spec, cons
 void DiscriminatorModel::PrepareInput(const nets::MatrixRef& obs, const nets::MatrixRef& act,
                                       nets::Matrix& out) const {
   if (obs.rows() != spec_.obs_dim || act.rows() != spec_.act_dim || obs.cols() != act.cols())
-    throw Error(ErrorCode::kInvalidArgument, "DiscriminatorModel: obs/act shapes do not fit the network");
+    throw Error(ErrorCode::kInvalidArgument,
+                "DiscriminatorModel: obs/act shapes do not fit the network");
   out.resize(input_dim(), obs.cols());
   out.topRows(spec_.obs_dim) = obs;
   for (Eigen::Index b = 0; b < act.cols(); ++b) {
@@ -59,17 +65,19 @@ nets::ConstRowVectorMap DiscriminatorModel::LogitsOfPrepared(const nets::MatrixR
   return net_.Forward(normalised_.topRows(spec_.obs_dim), normalised_.bottomRows(spec_.act_dim));
 }
 
-nets::ConstRowVectorMap DiscriminatorModel::Logits(const nets::MatrixRef& obs, const nets::MatrixRef& act) {
+nets::ConstRowVectorMap DiscriminatorModel::Logits(const nets::MatrixRef& obs,
+                                                   const nets::MatrixRef& act) {
   PrepareInput(obs, act, prepared_);
   return LogitsOfPrepared(prepared_);
 }
 
 void DiscriminatorModel::Load(const dds::DiscriminatorWeights& msg) {
   const auto values = dds::View(msg.parameters);
-  nets::ImportWeights(msg.layout == nullptr ? std::string_view() : std::string_view(msg.layout), msg.layout_hash,
-                      values, net_.parameters(), "DiscriminatorWeights sample");
+  nets::ImportWeights(msg.layout == nullptr ? std::string_view() : std::string_view(msg.layout),
+                      msg.layout_hash, values, net_.parameters(), "DiscriminatorWeights sample");
   const auto mean = dds::View(msg.input_mean), var = dds::View(msg.input_var);
-  if (msg.input_count > 0 && mean.size() == static_cast<size_t>(input_dim()) && var.size() == mean.size()) {
+  if (msg.input_count > 0 && mean.size() == static_cast<size_t>(input_dim()) &&
+      var.size() == mean.size()) {
     nets::NormaliserState state;
     state.mean.assign(mean.begin(), mean.end());
     state.var.assign(var.begin(), var.end());

@@ -37,7 +37,8 @@ class DiscriminatorModel {
 
   // Writes the prepared, NOT normalised input [s; clip(a)] ((obs+act) x B) into out.
   // obs: obs_dim x B, act: act_dim x B (columns are samples).
-  void PrepareInput(const nets::MatrixRef& obs, const nets::MatrixRef& act, nets::Matrix& out) const;
+  void PrepareInput(const nets::MatrixRef& obs, const nets::MatrixRef& act,
+                    nets::Matrix& out) const;
   // Expert logits (1 x B) of prepared inputs, after normalisation with normaliser(). The view is
   // valid until the next call. The network's last Forward is this one (for Backward).
   nets::ConstRowVectorMap LogitsOfPrepared(const nets::MatrixRef& prepared);

@@ -22,7 +22,8 @@ void ShapeRewards(std::span<const float> rewards, std::span<const float> expert_
   if (rewards.size() != expert_logits.size() || out.size() != rewards.size())
     throw Error(ErrorCode::kInvalidArgument,
                 "ShapeRewards: " + std::to_string(rewards.size()) + " rewards, " +
-                    std::to_string(expert_logits.size()) + " logits, " + std::to_string(out.size()) + " outputs");
+                    std::to_string(expert_logits.size()) + " logits, " +
+                    std::to_string(out.size()) + " outputs");
   const float w = terms.env_weight, lambda1 = terms.lambda1;
   for (size_t i = 0; i < rewards.size(); ++i) {
     const float bonus = lambda1 == 0.0f ? 0.0f : lambda1 * nets::Softplus(expert_logits[i]);
@@ -31,22 +32,28 @@ void ShapeRewards(std::span<const float> rewards, std::span<const float> expert_
 }
 
 float Lambda1Schedule::Value(uint64_t t) const {
-  if (kind == ScheduleKind::kConstant || steps == 0) return kind == ScheduleKind::kConstant ? initial : final_value;
+  if (kind == ScheduleKind::kConstant || steps == 0)
+    return kind == ScheduleKind::kConstant ? initial : final_value;
   const double f = std::min(1.0, static_cast<double>(t) / static_cast<double>(steps));
-  if (kind == ScheduleKind::kLinear) return static_cast<float>(initial + (final_value - initial) * f);
+  if (kind == ScheduleKind::kLinear)
+    return static_cast<float>(initial + (final_value - initial) * f);
   return static_cast<float>(initial * std::pow(static_cast<double>(final_value) / initial, f));
 }
 
 const char* ScheduleKindName(ScheduleKind kind) {
   switch (kind) {
-    case ScheduleKind::kConstant: return "constant";
-    case ScheduleKind::kLinear: return "linear";
-    case ScheduleKind::kExponential: return "exponential";
+    case ScheduleKind::kConstant:
+      return "constant";
+    case ScheduleKind::kLinear:
+      return "linear";
+    case ScheduleKind::kExponential:
+      return "exponential";
   }
   return "?";
 }
 
-ShapingSettings ReadShapingSettings(const Config& l, float default_lambda1, float default_env_weight) {
+ShapingSettings ReadShapingSettings(const Config& l, float default_lambda1,
+                                    float default_env_weight) {
   ShapingSettings s;
   s.lambda1.initial = l.Get<float>("shaping.lambda1", default_lambda1);
   const std::string kind = l.Get<std::string>("shaping.schedule", "constant");
@@ -66,7 +73,8 @@ ShapingSettings ReadShapingSettings(const Config& l, float default_lambda1, floa
     Bad(l, "shaping.lambda1", "must be finite and >= 0");
   if (!(s.lambda1.final_value >= 0.0f) || !std::isfinite(s.lambda1.final_value))
     Bad(l, "shaping.lambda1_final", "must be finite and >= 0");
-  if (s.lambda1.kind == ScheduleKind::kExponential && (s.lambda1.initial <= 0 || s.lambda1.final_value <= 0))
+  if (s.lambda1.kind == ScheduleKind::kExponential &&
+      (s.lambda1.initial <= 0 || s.lambda1.final_value <= 0))
     Bad(l, "shaping.schedule", "exponential needs lambda1 > 0 and lambda1_final > 0");
   if (s.lambda1.kind != ScheduleKind::kConstant && s.lambda1.steps == 0)
     Bad(l, "shaping.schedule_steps", "must be > 0 for a schedule");

@@ -62,7 +62,8 @@ struct ShapingSettings {
   float env_weight = 1.0f;
   ShapingTerms At(uint64_t t) const { return {env_weight, lambda1.Value(t)}; }
   bool uses_discriminator() const {
-    return lambda1.initial > 0.0f || (lambda1.kind != ScheduleKind::kConstant && lambda1.final_value > 0.0f);
+    return lambda1.initial > 0.0f ||
+           (lambda1.kind != ScheduleKind::kConstant && lambda1.final_value > 0.0f);
   }
 };
 

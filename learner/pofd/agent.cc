@@ -23,7 +23,8 @@ nets::CriticSpec ValueSpec(const OnPolicySettings& s, int obs_dim) {
 
 const nets::GaussianPolicySpec& GaussianSpec(const policy::PolicyConfig& c) {
   if (c.kind != policy::PolicyKind::kGaussian)
-    throw Error(ErrorCode::kConfig, "field 'policy.kind': the on-policy learners train a gaussian policy");
+    throw Error(ErrorCode::kConfig,
+                "field 'policy.kind': the on-policy learners train a gaussian policy");
   return c.gaussian;
 }
 
@@ -64,19 +65,21 @@ nets::FlatWeights GetWeights(PayloadReader& r) {
 
 }  // namespace
 
-OnPolicyAgent::OnPolicyAgent(const OnPolicySettings& settings, const policy::PolicyConfig& policy_config,
-                             uint64_t seed)
+OnPolicyAgent::OnPolicyAgent(const OnPolicySettings& settings,
+                             const policy::PolicyConfig& policy_config, uint64_t seed)
     : settings_(settings),
       policy_config_(policy_config),
       normalise_(policy_config.normalise_observations),
       policy_(GaussianSpec(policy_config), seed),
       value_(ValueSpec(settings, policy_config.gaussian.obs_dim), seed + 1),
       normaliser_(policy_config.gaussian.obs_dim),
-      policy_adam_(policy_.parameters().layout(),
-                   nets::AdamConfig{settings.optimiser == Optimiser::kBc ? settings.bc.learning_rate
-                                                                         : settings.ppo.learning_rate,
-                                    0.9f, 0.999f, 1e-5f, 0.0f}),
-      value_adam_(value_.parameters().layout(), nets::AdamConfig{settings.value.learning_rate, 0.9f, 0.999f, 1e-5f, 0.0f}),
+      policy_adam_(
+          policy_.parameters().layout(),
+          nets::AdamConfig{settings.optimiser == Optimiser::kBc ? settings.bc.learning_rate
+                                                                : settings.ppo.learning_rate,
+                           0.9f, 0.999f, 1e-5f, 0.0f}),
+      value_adam_(value_.parameters().layout(),
+                  nets::AdamConfig{settings.value.learning_rate, 0.9f, 0.999f, 1e-5f, 0.0f}),
       rng_(seed * 6364136223846793005ULL + 1442695040888963407ULL) {}
 
 void OnPolicyAgent::Normalise(const nets::MatrixRef& obs, nets::Matrix& out) const {
@@ -124,8 +127,8 @@ UpdateReport OnPolicyAgent::Update(const RolloutBatch& batch) {
   if (n == 0) throw Error(ErrorCode::kInvalidArgument, "OnPolicyAgent::Update: empty batch");
   std::vector<float> values, boot, advantages, returns;
   Values(batch, values, boot);
-  ComputeGae(batch, batch.training_rewards(), values, boot, settings_.gamma, settings_.gae_lambda, advantages,
-             returns);
+  ComputeGae(batch, batch.training_rewards(), values, boot, settings_.gamma, settings_.gae_lambda,
+             advantages, returns);
   double mean = 0, sq = 0, ret = 0;
   for (size_t i = 0; i < n; ++i) {
     mean += advantages[i];
@@ -150,7 +153,8 @@ UpdateReport OnPolicyAgent::Update(const RolloutBatch& batch) {
 
   Normalise(batch.obs(), obs_n_);
   act_ = batch.actions();
-  old_logp_ = Eigen::Map<const nets::RowVector>(batch.log_probs().data(), static_cast<Eigen::Index>(n));
+  old_logp_ =
+      Eigen::Map<const nets::RowVector>(batch.log_probs().data(), static_cast<Eigen::Index>(n));
   if (settings_.optimiser == Optimiser::kTrpo) {
     TrpoStep(advantages, report);
   } else {
@@ -179,14 +183,18 @@ void OnPolicyAgent::PpoStep(const std::vector<float>& advantages, UpdateReport& 
     for (size_t begin = 0; begin + mb <= n; begin += mb) {
       Gather(idx, begin, begin + mb);
       mb_adv_.resize(static_cast<Eigen::Index>(mb));
-      for (size_t j = 0; j < mb; ++j) mb_adv_(static_cast<Eigen::Index>(j)) = advantages[idx[begin + j]];
+      for (size_t j = 0; j < mb; ++j)
+        mb_adv_(static_cast<Eigen::Index>(j)) = advantages[idx[begin + j]];
       policy_.Forward(mb_obs_);
       policy_.LogProb(mb_act_, logp_);
-      const nets::PpoLossStats s = nets::PpoClipLoss(logp_, mb_old_, mb_adv_, settings_.ppo.clip, d_logp_);
-      d_ent_.setConstant(static_cast<Eigen::Index>(mb), -settings_.lambda2 / static_cast<float>(mb));
+      const nets::PpoLossStats s =
+          nets::PpoClipLoss(logp_, mb_old_, mb_adv_, settings_.ppo.clip, d_logp_);
+      d_ent_.setConstant(static_cast<Eigen::Index>(mb),
+                         -settings_.lambda2 / static_cast<float>(mb));
       p.ZeroGrad();
       policy_.Backward(mb_act_, d_logp_, d_ent_);
-      norm += settings_.grad_clip > 0 ? nets::ClipGradNorm(p, settings_.grad_clip) : p.grads().norm();
+      norm +=
+          settings_.grad_clip > 0 ? nets::ClipGradNorm(p, settings_.grad_clip) : p.grads().norm();
       policy_adam_.Step(p);
       loss += s.loss;
       kl += s.approx_kl;
@@ -217,7 +225,8 @@ void OnPolicyAgent::TrpoStep(const std::vector<float>& advantages, UpdateReport&
     policy_.Entropy(ent_);
     const nets::RowVector ratio = (logp_ - old_logp_).array().exp().matrix();
     if (ratio_out != nullptr) *ratio_out = ratio;
-    return static_cast<double>(ratio.cwiseProduct(adv).mean()) + lambda2 * static_cast<double>(ent_.mean());
+    return static_cast<double>(ratio.cwiseProduct(adv).mean()) +
+           lambda2 * static_cast<double>(ent_.mean());
   };
   policy_.Forward(obs_n_);
   const nets::Matrix mean_old = policy_.mean(), log_std_old = policy_.log_std();
@@ -303,9 +312,10 @@ void OnPolicyAgent::FitValue(const std::vector<float>& returns, UpdateReport& re
 void OnPolicyAgent::SetDemonstrations(const demos::DemoDataset& demos) {
   const int n = policy_.obs_dim(), m = policy_.act_dim();
   if (demos.obs_dim != n || demos.act_dim != m || demos.size() == 0)
-    throw Error(ErrorCode::kDataFile, "bc: demonstrations of dims " + std::to_string(demos.obs_dim) + "/" +
-                                          std::to_string(demos.act_dim) + " (" + std::to_string(demos.size()) +
-                                          " rows) for a policy of " + std::to_string(n) + "/" + std::to_string(m));
+    throw Error(ErrorCode::kDataFile,
+                "bc: demonstrations of dims " + std::to_string(demos.obs_dim) + "/" +
+                    std::to_string(demos.act_dim) + " (" + std::to_string(demos.size()) +
+                    " rows) for a policy of " + std::to_string(n) + "/" + std::to_string(m));
   const auto rows = static_cast<Eigen::Index>(demos.size());
   const nets::ConstMatrixMap obs(demos.observations.data(), n, rows);
   if (normalise_) {
@@ -318,7 +328,8 @@ void OnPolicyAgent::SetDemonstrations(const demos::DemoDataset& demos) {
 
 UpdateReport OnPolicyAgent::BcUpdate(int updates) {
   UpdateReport report;
-  if (demo_act_.cols() == 0) throw Error(ErrorCode::kInvalidArgument, "BcUpdate: no demonstrations");
+  if (demo_act_.cols() == 0)
+    throw Error(ErrorCode::kInvalidArgument, "BcUpdate: no demonstrations");
   const auto rows = static_cast<size_t>(demo_act_.cols());
   const size_t mb = std::min<size_t>(static_cast<size_t>(settings_.bc.minibatch), rows);
   std::uniform_int_distribution<size_t> pick(0, rows - 1);

@@ -31,11 +31,11 @@
 namespace apprentice::learner::pofd {
 
 struct UpdateReport {
-  double policy_loss = 0;     // PPO: clipped surrogate loss; TRPO: −surrogate after the step; BC: NLL
-  double value_loss = 0;      // mean (V − R)² of the last value epoch
-  double entropy = 0;         // mean policy entropy on the batch (before the step)
-  double approx_kl = 0;       // PPO: mean (r − 1) − log r of the last epoch
-  double kl = 0;              // TRPO: mean KL(π_old ‖ π_new) of the accepted step (0 when none)
+  double policy_loss = 0;  // PPO: clipped surrogate loss; TRPO: −surrogate after the step; BC: NLL
+  double value_loss = 0;   // mean (V − R)² of the last value epoch
+  double entropy = 0;      // mean policy entropy on the batch (before the step)
+  double approx_kl = 0;    // PPO: mean (r − 1) − log r of the last epoch
+  double kl = 0;           // TRPO: mean KL(π_old ‖ π_new) of the accepted step (0 when none)
   double clip_fraction = 0;
   double grad_norm = 0;
   double mean_return = 0, mean_advantage = 0, advantage_std = 0, explained_variance = 0;
@@ -48,7 +48,8 @@ struct UpdateReport {
 
 class OnPolicyAgent {
  public:
-  OnPolicyAgent(const OnPolicySettings& settings, const policy::PolicyConfig& policy_config, uint64_t seed);
+  OnPolicyAgent(const OnPolicySettings& settings, const policy::PolicyConfig& policy_config,
+                uint64_t seed);
 
   // One PPO or TRPO update on batch (training_rewards() already shaped).
   UpdateReport Update(const RolloutBatch& batch);
@@ -73,7 +74,8 @@ class OnPolicyAgent {
   void LoadState(std::string_view payload, const std::string& source);
 
   // The values of the batch: V(obs) and V(bootstrap obs), with the current normaliser.
-  void Values(const RolloutBatch& batch, std::vector<float>& values, std::vector<float>& bootstrap_values);
+  void Values(const RolloutBatch& batch, std::vector<float>& values,
+              std::vector<float>& bootstrap_values);
 
  private:
   void Normalise(const nets::MatrixRef& obs, nets::Matrix& out) const;

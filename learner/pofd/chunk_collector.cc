@@ -27,7 +27,11 @@ ChunkView OwnedChunk::View() const {
 
 ChunkCollector::ChunkCollector(dds::Node& node, int obs_dim, int act_dim, size_t capacity_steps,
                                dds::RejectCounters* rejects)
-    : node_(node), obs_dim_(obs_dim), act_dim_(act_dim), capacity_steps_(capacity_steps), rejects_(rejects) {
+    : node_(node),
+      obs_dim_(obs_dim),
+      act_dim_(act_dim),
+      capacity_steps_(capacity_steps),
+      rejects_(rejects) {
   thread_ = std::thread([this] { Loop(); });
 }
 
@@ -116,7 +120,8 @@ void ChunkCollector::DropOlderThan(uint64_t min_version) {
   queue_.swap(kept);
 }
 
-bool ChunkCollector::Fill(RolloutBatch& batch, size_t steps, uint64_t min_version, std::chrono::milliseconds timeout) {
+bool ChunkCollector::Fill(RolloutBatch& batch, size_t steps, uint64_t min_version,
+                          std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::unique_lock<std::mutex> lock(mu_);
   while (batch.size() < steps) {

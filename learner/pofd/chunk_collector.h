@@ -43,14 +43,16 @@ struct CollectorCounters {
 
 class ChunkCollector {
  public:
-  ChunkCollector(dds::Node& node, int obs_dim, int act_dim, size_t capacity_steps, dds::RejectCounters* rejects);
+  ChunkCollector(dds::Node& node, int obs_dim, int act_dim, size_t capacity_steps,
+                 dds::RejectCounters* rejects);
   ~ChunkCollector();
   ChunkCollector(const ChunkCollector&) = delete;
   ChunkCollector& operator=(const ChunkCollector&) = delete;
 
   // Appends chunks of versions ≥ min_version to batch until it holds ≥ steps steps or the timeout
   // passes. True when the batch is full.
-  bool Fill(RolloutBatch& batch, size_t steps, uint64_t min_version, std::chrono::milliseconds timeout);
+  bool Fill(RolloutBatch& batch, size_t steps, uint64_t min_version,
+            std::chrono::milliseconds timeout);
   // Drops every buffered chunk older than min_version (counted stale).
   void DropOlderThan(uint64_t min_version);
   void Close();

@@ -8,7 +8,8 @@
 
 namespace apprentice::learner::pofd {
 
-double ShapeBatch(shaping::DiscriminatorModel& model, const shaping::ShapingTerms& terms, RolloutBatch& batch) {
+double ShapeBatch(shaping::DiscriminatorModel& model, const shaping::ShapingTerms& terms,
+                  RolloutBatch& batch) {
   if (batch.size() == 0) return 0.0;
   const auto logits = model.Logits(batch.obs(), batch.actions());
   const std::span<const float> l(logits.data(), static_cast<size_t>(logits.cols()));
@@ -24,7 +25,8 @@ demos::DemoDataset LoadRunDemos(const Config& config, const envs::EnvSpec& spec)
   ro.expected_act_dim = spec.act_dim;
   ro.task_name = spec.name;
   const std::string path = config.Get<std::string>("demos.path");
-  return discriminator::FirstEpisodes(demos::ReadDataset(path, ro), config.Get<int>("demos.episodes", 0));
+  return discriminator::FirstEpisodes(demos::ReadDataset(path, ro),
+                                      config.Get<int>("demos.episodes", 0));
 }
 
 namespace {
@@ -37,14 +39,16 @@ LocalRunner::LocalRunner(const Config& config, int num_envs)
     : settings_(ReadOnPolicySettings(config)),
       spec_(SpecOf(config)),
       agent_(settings_, policy::ReadPolicyConfig(config, spec_), settings_.seed),
-      rollouts_(config.Get<std::string>("task.name"), config.Section("task"), agent_.policy_config(), num_envs,
-                settings_.seed),
+      rollouts_(config.Get<std::string>("task.name"), config.Section("task"),
+                agent_.policy_config(), num_envs, settings_.seed),
       batch_(spec_.obs_dim, spec_.act_dim) {
   if (settings_.optimiser == Optimiser::kBc) {
     agent_.SetDemonstrations(LoadRunDemos(config, spec_));
   } else if (settings_.uses_discriminator()) {
-    const discriminator::DiscriminatorSettings ds = discriminator::ReadDiscriminatorSettings(config);
-    trainer_ = std::make_unique<discriminator::DiscriminatorTrainer>(ds, spec_, LoadRunDemos(config, spec_));
+    const discriminator::DiscriminatorSettings ds =
+        discriminator::ReadDiscriminatorSettings(config);
+    trainer_ = std::make_unique<discriminator::DiscriminatorTrainer>(ds, spec_,
+                                                                     LoadRunDemos(config, spec_));
     updates_per_round_ = ds.updates_per_round;
   }
 }
@@ -65,9 +69,10 @@ IterationLog LocalRunner::Iterate() {
   log.lambda1 = terms.lambda1;
   if (trainer_) {
     // Algorithm 1: D_w from this iteration's policy pairs and the demonstrations, then rewrite.
-    trainer_->AddPolicySteps(std::span<const float>(batch_.obs().data(), batch_.size() * spec_.obs_dim),
-                             std::span<const float>(batch_.actions().data(), batch_.size() * spec_.act_dim),
-                             batch_.rewards(), static_cast<int>(batch_.size()));
+    trainer_->AddPolicySteps(
+        std::span<const float>(batch_.obs().data(), batch_.size() * spec_.obs_dim),
+        std::span<const float>(batch_.actions().data(), batch_.size() * spec_.act_dim),
+        batch_.rewards(), static_cast<int>(batch_.size()));
     log.discriminator = trainer_->Train(updates_per_round_);
     log.mean_bonus = ShapeBatch(trainer_->model(), terms, batch_);
   } else if (terms.env_weight != 1.0f) {

@@ -21,7 +21,8 @@ namespace apprentice::learner::pofd {
 
 // batch.training_rewards() = w_env·r + λ1·(−log D_w(s, a)) for every step, with model (the
 // newest discriminator). Returns the mean of −log D_w over the batch.
-double ShapeBatch(shaping::DiscriminatorModel& model, const shaping::ShapingTerms& terms, RolloutBatch& batch);
+double ShapeBatch(shaping::DiscriminatorModel& model, const shaping::ShapingTerms& terms,
+                  RolloutBatch& batch);
 
 // The demonstrations of a run: demos.path, first demos.episodes episodes.
 demos::DemoDataset LoadRunDemos(const Config& config, const envs::EnvSpec& spec);
@@ -40,7 +41,9 @@ class LocalRunner {
   // config: a run config (task, algorithm, policy, learner, discriminator, demos).
   LocalRunner(const Config& config, int num_envs);
   IterationLog Iterate();
-  double Evaluate(int episodes, uint64_t seed) { return rollouts_.Evaluate(agent_, episodes, seed); }
+  double Evaluate(int episodes, uint64_t seed) {
+    return rollouts_.Evaluate(agent_, episodes, seed);
+  }
   OnPolicyAgent& agent() { return agent_; }
   const OnPolicySettings& settings() const { return settings_; }
   discriminator::DiscriminatorTrainer* discriminator() { return trainer_.get(); }

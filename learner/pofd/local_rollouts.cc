@@ -5,8 +5,8 @@
 
 namespace apprentice::learner::pofd {
 
-LocalRollouts::LocalRollouts(const std::string& task, const Config& task_config, const policy::PolicyConfig& policy,
-                             int num_envs, uint64_t seed)
+LocalRollouts::LocalRollouts(const std::string& task, const Config& task_config,
+                             const policy::PolicyConfig& policy, int num_envs, uint64_t seed)
     : task_(task),
       task_config_(task_config),
       envs_(task, task_config, num_envs, 1),
@@ -25,7 +25,8 @@ void LocalRollouts::Load(const OnPolicyAgent& agent) {
   acting_.Load(w.layout, w.layout_hash, w.values, agent.normalises() ? &state : nullptr);
 }
 
-void LocalRollouts::Collect(const OnPolicyAgent& agent, uint64_t version, int steps, RolloutBatch& batch) {
+void LocalRollouts::Collect(const OnPolicyAgent& agent, uint64_t version, int steps,
+                            RolloutBatch& batch) {
   Load(agent);
   const auto& spec = envs_.spec();
   const int k = envs_.size(), n = spec.obs_dim, m = spec.act_dim;
@@ -53,11 +54,13 @@ void LocalRollouts::Collect(const OnPolicyAgent& agent, uint64_t version, int st
       const auto& r = results[e];
       const bool ended = r.terminated || r.truncated;
       c.obs.insert(c.obs.end(), obs.begin() + size_t(e) * n, obs.begin() + size_t(e + 1) * n);
-      c.act.insert(c.act.end(), actions.begin() + size_t(e) * m, actions.begin() + size_t(e + 1) * m);
+      c.act.insert(c.act.end(), actions.begin() + size_t(e) * m,
+                   actions.begin() + size_t(e + 1) * m);
       c.rew.push_back(static_cast<float>(r.reward));
       c.dense.push_back(static_cast<float>(r.dense_reward));
       c.logp.push_back(logp[e]);
-      c.flags.push_back(static_cast<uint8_t>((first_[e] ? kFirst : 0) | (r.terminated ? kTerminated : 0) |
+      c.flags.push_back(static_cast<uint8_t>((first_[e] ? kFirst : 0) |
+                                             (r.terminated ? kTerminated : 0) |
                                              (r.truncated ? kTruncated : 0)));
       dense_[e] += r.dense_reward;
       sparse_[e] += r.reward;
@@ -65,7 +68,8 @@ void LocalRollouts::Collect(const OnPolicyAgent& agent, uint64_t version, int st
       if (ended || t + 1 == t_max) {
         c.boundaries.push_back(static_cast<uint32_t>(t));
         const auto src = ended ? finals : next;
-        c.boundary_next.insert(c.boundary_next.end(), src.begin() + size_t(e) * n, src.begin() + size_t(e + 1) * n);
+        c.boundary_next.insert(c.boundary_next.end(), src.begin() + size_t(e) * n,
+                               src.begin() + size_t(e + 1) * n);
       }
       if (ended) {
         ++stats_.episodes;

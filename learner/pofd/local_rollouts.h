@@ -22,14 +22,18 @@ namespace apprentice::learner::pofd {
 struct EpisodeStats {
   uint64_t episodes = 0;
   double dense_return_sum = 0, sparse_return_sum = 0;
-  double mean_dense() const { return episodes ? dense_return_sum / static_cast<double>(episodes) : 0.0; }
-  double mean_sparse() const { return episodes ? sparse_return_sum / static_cast<double>(episodes) : 0.0; }
+  double mean_dense() const {
+    return episodes ? dense_return_sum / static_cast<double>(episodes) : 0.0;
+  }
+  double mean_sparse() const {
+    return episodes ? sparse_return_sum / static_cast<double>(episodes) : 0.0;
+  }
 };
 
 class LocalRollouts {
  public:
-  LocalRollouts(const std::string& task, const Config& task_config, const policy::PolicyConfig& policy,
-                int num_envs, uint64_t seed);
+  LocalRollouts(const std::string& task, const Config& task_config,
+                const policy::PolicyConfig& policy, int num_envs, uint64_t seed);
 
   // Loads the agent's weights and normaliser, then steps until batch holds ≥ steps steps
   // (steps rounded up to a multiple of num_envs). Episodes finished meanwhile go to stats().

@@ -2,8 +2,9 @@
 // process of their own, until apprentice-learner dispatches to RunOnPolicyLearner itself.
 //   apprentice-pofd-learner --config configs/cartpole-sparse2-pofd-ppo.yaml [--resume]
 // Exit codes: 0 ok, 1 runtime failure, 2 usage or config error.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "core/common/error.h"
 #include "core/common/logging.h"
@@ -15,11 +16,13 @@
 using namespace apprentice;
 
 int main(int argc, char** argv) {
-  CLI::App app{"apprentice-pofd-learner: POfD / PPO / TRPO / GAIL / BC learner of an apprentice run"};
+  CLI::App app{
+      "apprentice-pofd-learner: POfD / PPO / TRPO / GAIL / BC learner of an apprentice run"};
   runtime::CommonOptions common;
   runtime::AddCommonOptions(app, common);
   bool resume = false;
-  app.add_flag("--resume", resume, "continue from learner.checkpoint.path (networks, optimisers, normaliser, version)");
+  app.add_flag("--resume", resume,
+               "continue from learner.checkpoint.path (networks, optimisers, normaliser, version)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -28,9 +31,11 @@ int main(int argc, char** argv) {
   try {
     InitLogging("learner", common.log_level);
     InstallTerminationHandlers();
-    if (common.config_path.empty()) throw Error(ErrorCode::kConfig, "the learner needs --config FILE");
+    if (common.config_path.empty())
+      throw Error(ErrorCode::kConfig, "the learner needs --config FILE");
     const Config config = runtime::LoadConfig(common);
-    dds::Node node({runtime::DomainId(config), runtime::RunName(config), runtime::SenderId(common, "learner")});
+    dds::Node node({runtime::DomainId(config), runtime::RunName(config),
+                    runtime::SenderId(common, "learner")});
     learner::pofd::RunOnPolicyLearner(node, config, resume);
     return 0;
   } catch (const Error& e) {

@@ -1,11 +1,11 @@
 #include "learner/pofd/on_policy_learner.h"
 
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "core/common/checksummed_file.h"
 #include "core/common/error.h"
@@ -45,31 +45,36 @@ class Learner {
         stats_writer_(node),
         control_(node, "learner", &rejects_),
         batch_(spec_.obs_dim, spec_.act_dim),
-        stats_ticker_(std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))) {
+        stats_ticker_(
+            std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))) {
     if (settings_.optimiser == Optimiser::kBc) {
       agent_.SetDemonstrations(LoadRunDemos(config, spec_));
     } else {
-      collector_ = std::make_unique<ChunkCollector>(node, spec_.obs_dim, spec_.act_dim,
-                                                    std::max<size_t>(8 * settings_.batch_steps, 65536), &rejects_);
+      collector_ = std::make_unique<ChunkCollector>(
+          node, spec_.obs_dim, spec_.act_dim, std::max<size_t>(8 * settings_.batch_steps, 65536),
+          &rejects_);
       if (settings_.uses_discriminator()) {
         if (settings_.discriminator == DiscriminatorSource::kLocal) {
           const auto ds = discriminator::ReadDiscriminatorSettings(config);
-          local_d_ = std::make_unique<discriminator::DiscriminatorTrainer>(ds, spec_, LoadRunDemos(config, spec_));
+          local_d_ = std::make_unique<discriminator::DiscriminatorTrainer>(
+              ds, spec_, LoadRunDemos(config, spec_));
           local_updates_ = ds.updates_per_round;
         } else {
-          model_ = std::make_unique<shaping::DiscriminatorModel>(shaping::ReadDiscriminatorSpec(config, spec_), spec_,
-                                                                 settings_.seed);
+          model_ = std::make_unique<shaping::DiscriminatorModel>(
+              shaping::ReadDiscriminatorSpec(config, spec_), spec_, settings_.seed);
           follower_ = std::make_unique<shaping::DiscriminatorFollower>(
               node, *model_, shaping::FollowerOptions{settings_.discriminator_stale_s}, &rejects_);
         }
       }
     }
-    spdlog::info("learner {} ({}): task {} (obs {}, act {}), batches of {} steps, max lag {}, λ1 {} (w_env {}), "
-                 "λ2 {}, discriminator {}",
-                 settings_.algorithm, OptimiserName(settings_.optimiser), spec_.name, spec_.obs_dim, spec_.act_dim,
-                 settings_.batch_steps, settings_.max_policy_lag, settings_.shaping.At(0).lambda1,
-                 settings_.shaping.env_weight, settings_.lambda2,
-                 !settings_.uses_discriminator() ? "off" : (local_d_ ? "local" : "topic"));
+    spdlog::info(
+        "learner {} ({}): task {} (obs {}, act {}), batches of {} steps, max lag {}, λ1 {} (w_env "
+        "{}), "
+        "λ2 {}, discriminator {}",
+        settings_.algorithm, OptimiserName(settings_.optimiser), spec_.name, spec_.obs_dim,
+        spec_.act_dim, settings_.batch_steps, settings_.max_policy_lag,
+        settings_.shaping.At(0).lambda1, settings_.shaping.env_weight, settings_.lambda2,
+        !settings_.uses_discriminator() ? "off" : (local_d_ ? "local" : "topic"));
     if (resume) Resume();
   }
 
@@ -78,8 +83,10 @@ class Learner {
     ++counters_.policy_version;  // v1 (or v+1 after a resume): actors act with these weights
     PublishWeights();
     if (follower_ && settings_.wait_for_discriminator_s > 0) {
-      spdlog::info("waiting up to {:.0f} s for discriminator weights", settings_.wait_for_discriminator_s);
-      if (!follower_->WaitForFirst(std::chrono::milliseconds(static_cast<int64_t>(settings_.wait_for_discriminator_s * 1000))))
+      spdlog::info("waiting up to {:.0f} s for discriminator weights",
+                   settings_.wait_for_discriminator_s);
+      if (!follower_->WaitForFirst(std::chrono::milliseconds(
+              static_cast<int64_t>(settings_.wait_for_discriminator_s * 1000))))
         spdlog::warn("no discriminator weights yet: training without shaping until they arrive");
     }
     start_ = last_checkpoint_ = Clock::now();
@@ -101,17 +108,22 @@ class Learner {
       if (follower_) PollDiscriminator();
       if (stats_ticker_.Due()) PublishStats();
       if (settings_.checkpoint_every_s > 0 &&
-          Clock::now() - last_checkpoint_ > std::chrono::duration<double>(settings_.checkpoint_every_s))
+          Clock::now() - last_checkpoint_ >
+              std::chrono::duration<double>(settings_.checkpoint_every_s))
         Checkpoint();
-      if (settings_.max_iterations > 0 && counters_.iterations >= settings_.max_iterations) stop = true;
-      if (settings_.max_env_steps > 0 && counters_.env_steps >= settings_.max_env_steps) stop = true;
+      if (settings_.max_iterations > 0 && counters_.iterations >= settings_.max_iterations)
+        stop = true;
+      if (settings_.max_env_steps > 0 && counters_.env_steps >= settings_.max_env_steps)
+        stop = true;
     }
     if (collector_) collector_->Close();
     PublishStats();
     Checkpoint();
     weights_writer_.WaitForAcks(std::chrono::seconds(1));
-    spdlog::info("learner stopping: {} iterations, policy v{}, {} env steps, {} stale chunks dropped",
-                 counters_.iterations, counters_.policy_version, counters_.env_steps, Collector().stale_chunks);
+    spdlog::info(
+        "learner stopping: {} iterations, policy v{}, {} env steps, {} stale chunks dropped",
+        counters_.iterations, counters_.policy_version, counters_.env_steps,
+        Collector().stale_chunks);
     counters_.stale_chunks = Collector().stale_chunks;
     counters_.stale_steps = Collector().stale_steps;
     counters_.overflow_chunks = Collector().overflow_chunks;
@@ -121,7 +133,9 @@ class Learner {
   }
 
  private:
-  CollectorCounters Collector() const { return collector_ ? collector_->counters() : CollectorCounters{}; }
+  CollectorCounters Collector() const {
+    return collector_ ? collector_->counters() : CollectorCounters{};
+  }
 
   // One iteration; false when no full batch arrived (nothing was updated).
   bool Iterate() {
@@ -130,16 +144,18 @@ class Learner {
       ++counters_.iterations;
       return true;
     }
-    const uint64_t min_version =
-        counters_.policy_version > settings_.max_policy_lag ? counters_.policy_version - settings_.max_policy_lag : 1;
+    const uint64_t min_version = counters_.policy_version > settings_.max_policy_lag
+                                     ? counters_.policy_version - settings_.max_policy_lag
+                                     : 1;
     collector_->DropOlderThan(min_version);
     const auto wait_start = Clock::now();
-    const bool full = collector_->Fill(batch_, settings_.batch_steps, min_version, std::chrono::milliseconds(200));
+    const bool full = collector_->Fill(batch_, settings_.batch_steps, min_version,
+                                       std::chrono::milliseconds(200));
     wait_s_ += std::chrono::duration<double>(Clock::now() - wait_start).count();
     if (!full) {
       if (Clock::now() - last_batch_ > std::chrono::duration<double>(settings_.collect_timeout_s)) {
-        spdlog::warn("no full batch for {:.0f} s ({} of {} steps): are the actors running?", settings_.collect_timeout_s,
-                     batch_.size(), settings_.batch_steps);
+        spdlog::warn("no full batch for {:.0f} s ({} of {} steps): are the actors running?",
+                     settings_.collect_timeout_s, batch_.size(), settings_.batch_steps);
         last_batch_ = Clock::now();
       }
       return false;
@@ -149,12 +165,14 @@ class Learner {
     const shaping::ShapingTerms terms = settings_.shaping.At(counters_.env_steps);
     lambda1_ = terms.lambda1;
     double lag = 0;
-    for (uint64_t v : batch_.versions()) lag += static_cast<double>(counters_.policy_version - std::min(v, counters_.policy_version));
+    for (uint64_t v : batch_.versions())
+      lag += static_cast<double>(counters_.policy_version - std::min(v, counters_.policy_version));
     mean_lag_ = lag / static_cast<double>(batch_.size());
     if (local_d_) {
-      local_d_->AddPolicySteps(std::span<const float>(batch_.obs().data(), batch_.size() * spec_.obs_dim),
-                               std::span<const float>(batch_.actions().data(), batch_.size() * spec_.act_dim),
-                               batch_.rewards(), static_cast<int>(batch_.size()));
+      local_d_->AddPolicySteps(
+          std::span<const float>(batch_.obs().data(), batch_.size() * spec_.obs_dim),
+          std::span<const float>(batch_.actions().data(), batch_.size() * spec_.act_dim),
+          batch_.rewards(), static_cast<int>(batch_.size()));
       d_report_ = local_d_->Train(local_updates_);
       mean_bonus_ = ShapeBatch(local_d_->model(), terms, batch_);
       discriminator_version_ = local_d_->updates();
@@ -188,7 +206,8 @@ class Learner {
   void PollDiscriminator() {
     follower_->Poll();
     const bool stale = follower_->stale();
-    if (stale && !warned_stale_) spdlog::warn("{}: training goes on with these weights", follower_->Describe());
+    if (stale && !warned_stale_)
+      spdlog::warn("{}: training goes on with these weights", follower_->Describe());
     if (!stale && warned_stale_) spdlog::info("{}: discriminator back", follower_->Describe());
     warned_stale_ = stale;
   }
@@ -311,10 +330,12 @@ class Learner {
     counters_.env_steps = r.Get<uint64_t>();
     counters_.iterations = r.Get<uint64_t>();
     const std::string state = r.GetBytes();
-    if (!r.done()) throw Error(ErrorCode::kCorrupt, path + ": trailing bytes after the learner state");
+    if (!r.done())
+      throw Error(ErrorCode::kCorrupt, path + ": trailing bytes after the learner state");
     agent_.LoadState(state, path);
-    spdlog::info("resumed {} at policy v{}, {} iterations, {} env steps from {}", settings_.algorithm,
-                 counters_.policy_version, counters_.iterations, counters_.env_steps, path);
+    spdlog::info("resumed {} at policy v{}, {} iterations, {} env steps from {}",
+                 settings_.algorithm, counters_.policy_version, counters_.iterations,
+                 counters_.env_steps, path);
   }
 
   dds::Node& node_;
@@ -338,7 +359,8 @@ class Learner {
   OnPolicyCounters counters_;
   UpdateReport last_;
   discriminator::TrainReport d_report_;
-  double mean_bonus_ = 0, lambda1_ = 0, mean_lag_ = 0, mean_training_reward_ = 0, mean_dense_reward_ = 0;
+  double mean_bonus_ = 0, lambda1_ = 0, mean_lag_ = 0, mean_training_reward_ = 0,
+         mean_dense_reward_ = 0;
   double wait_s_ = 0;
   uint64_t discriminator_version_ = 0, published_ = 0, nonfinite_ = 0;
   bool paused_ = false, warned_stale_ = false, shaped_ = false;

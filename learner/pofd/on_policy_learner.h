@@ -1,6 +1,7 @@
 // The on-policy learners of apprentice (pofd-ppo, pofd-trpo, ppo, trpo, gail, bc) as a DDS process
 // loop; learner/pofd/README.md describes it. Entry point for apprentice-learner's dispatch:
-//   if (pofd::IsOnPolicyAlgorithm(algorithm)) return pofd::RunOnPolicyLearner(node, config, options.resume);
+//   if (pofd::IsOnPolicyAlgorithm(algorithm)) return pofd::RunOnPolicyLearner(node, config,
+//   options.resume);
 #pragma once
 
 #include <cstdint>

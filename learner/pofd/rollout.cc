@@ -23,11 +23,13 @@ void RolloutBatch::Clear() {
 }
 
 void RolloutBatch::Append(const ChunkView& c) {
-  const size_t t = static_cast<size_t>(c.steps), n = static_cast<size_t>(obs_dim_), m = static_cast<size_t>(act_dim_);
-  if (c.steps <= 0 || c.observations.size() != t * n || c.actions.size() != t * m || c.rewards.size() != t ||
-      c.flags.size() != t || c.log_probs.size() != t || (!c.dense_rewards.empty() && c.dense_rewards.size() != t) ||
-      c.boundary_next_observations.size() != c.boundary_steps.size() * n || c.boundary_steps.empty() ||
-      c.boundary_steps.back() != static_cast<uint32_t>(c.steps - 1))
+  const size_t t = static_cast<size_t>(c.steps), n = static_cast<size_t>(obs_dim_),
+               m = static_cast<size_t>(act_dim_);
+  if (c.steps <= 0 || c.observations.size() != t * n || c.actions.size() != t * m ||
+      c.rewards.size() != t || c.flags.size() != t || c.log_probs.size() != t ||
+      (!c.dense_rewards.empty() && c.dense_rewards.size() != t) ||
+      c.boundary_next_observations.size() != c.boundary_steps.size() * n ||
+      c.boundary_steps.empty() || c.boundary_steps.back() != static_cast<uint32_t>(c.steps - 1))
     throw Error(ErrorCode::kInvalidArgument, "RolloutBatch::Append: inconsistent chunk");
   const int64_t base = static_cast<int64_t>(size());
   // Link to the open end of the same stream and env if this chunk carries on that episode.
@@ -57,7 +59,8 @@ void RolloutBatch::Append(const ChunkView& c) {
   flags_.insert(flags_.end(), c.flags.begin(), c.flags.end());
   versions_.insert(versions_.end(), t, c.policy_version);
   const size_t first_boot = boot_obs_.size() / std::max<size_t>(n, 1);
-  boot_obs_.insert(boot_obs_.end(), c.boundary_next_observations.begin(), c.boundary_next_observations.end());
+  boot_obs_.insert(boot_obs_.end(), c.boundary_next_observations.begin(),
+                   c.boundary_next_observations.end());
   boot_index_.insert(boot_index_.end(), t, -1);
   next_.resize(next_.size() + t);
   size_t k = 0;
@@ -76,9 +79,9 @@ void RolloutBatch::Append(const ChunkView& c) {
   ++chunks_;
 }
 
-void ComputeGae(const RolloutBatch& batch, std::span<const float> rewards, std::span<const float> values,
-                std::span<const float> bootstrap_values, float gamma, float lambda, std::vector<float>& advantages,
-                std::vector<float>& returns) {
+void ComputeGae(const RolloutBatch& batch, std::span<const float> rewards,
+                std::span<const float> values, std::span<const float> bootstrap_values, float gamma,
+                float lambda, std::vector<float>& advantages, std::vector<float>& returns) {
   const size_t n = batch.size();
   if (rewards.size() != n || values.size() != n ||
       bootstrap_values.size() != static_cast<size_t>(batch.bootstrap_obs().cols()))
@@ -92,7 +95,8 @@ void ComputeGae(const RolloutBatch& batch, std::span<const float> rewards, std::
   for (size_t i = n; i-- > 0;) {
     const bool terminated = (flags[i] & kTerminated) != 0;
     float next_value = 0.0f;
-    if (!terminated) next_value = boot[i] >= 0 ? bootstrap_values[static_cast<size_t>(boot[i])] : values[i + 1];
+    if (!terminated)
+      next_value = boot[i] >= 0 ? bootstrap_values[static_cast<size_t>(boot[i])] : values[i + 1];
     const float delta = rewards[i] + gamma * next_value - values[i];
     const float carried = next[i] >= 0 ? advantages[static_cast<size_t>(next[i])] : 0.0f;
     advantages[i] = delta + gamma * lambda * carried;

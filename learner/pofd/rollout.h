@@ -27,7 +27,7 @@ namespace apprentice::learner::pofd {
 inline constexpr uint8_t kFirst = 1, kTerminated = 2, kTruncated = 4;
 
 struct ChunkView {
-  std::string stream;          // e.g. the sender id: chunks of one stream arrive in order
+  std::string stream;  // e.g. the sender id: chunks of one stream arrive in order
   uint32_t env_index = 0;
   uint64_t episode_id = 0;
   uint64_t policy_version = 0;
@@ -55,13 +55,20 @@ class RolloutBatch {
   size_t chunks() const { return chunks_; }
   size_t links() const { return links_; }  // chunk edges joined across
 
-  nets::ConstMatrixMap obs() const { return {obs_.data(), obs_dim_, static_cast<Eigen::Index>(size())}; }
-  nets::ConstMatrixMap actions() const { return {act_.data(), act_dim_, static_cast<Eigen::Index>(size())}; }
+  nets::ConstMatrixMap obs() const {
+    return {obs_.data(), obs_dim_, static_cast<Eigen::Index>(size())};
+  }
+  nets::ConstMatrixMap actions() const {
+    return {act_.data(), act_dim_, static_cast<Eigen::Index>(size())};
+  }
   nets::ConstMatrixMap bootstrap_obs() const {
-    return {boot_obs_.data(), obs_dim_, static_cast<Eigen::Index>(boot_obs_.size() / std::max(obs_dim_, 1))};
+    return {boot_obs_.data(), obs_dim_,
+            static_cast<Eigen::Index>(boot_obs_.size() / std::max(obs_dim_, 1))};
   }
   std::span<const float> rewards() const { return rewards_; }
-  std::span<float> training_rewards() { return train_rewards_; }  // shaped in place; starts = rewards
+  std::span<float> training_rewards() {
+    return train_rewards_;
+  }  // shaped in place; starts = rewards
   std::span<const float> training_rewards() const { return train_rewards_; }
   std::span<const float> dense_rewards() const { return dense_; }
   std::span<const float> log_probs() const { return logp_; }
@@ -78,7 +85,8 @@ class RolloutBatch {
   std::vector<uint8_t> flags_;
   std::vector<uint64_t> versions_;
   std::vector<int64_t> boot_index_, next_;
-  // Open chain ends: (stream, env) → (episode, last step index) of chunks not ended by an episode end.
+  // Open chain ends: (stream, env) → (episode, last step index) of chunks not ended by an episode
+  // end.
   std::map<std::pair<std::string, uint32_t>, std::pair<uint64_t, int64_t>> open_;
   size_t chunks_ = 0, links_ = 0;
 };
@@ -87,8 +95,8 @@ class RolloutBatch {
 //   δ_t = r_t + γ·[¬terminated_t]·V(next_t) − V_t,   A_t = δ_t + γλ·A_{continuation(t)}
 // (A of a cut step's continuation is 0). values: V(obs) (size()), next_values: V(bootstrap_obs())
 // (one per bootstrap observation). Writes advantages and returns (A + V), size() each.
-void ComputeGae(const RolloutBatch& batch, std::span<const float> rewards, std::span<const float> values,
-                std::span<const float> bootstrap_values, float gamma, float lambda, std::vector<float>& advantages,
-                std::vector<float>& returns);
+void ComputeGae(const RolloutBatch& batch, std::span<const float> rewards,
+                std::span<const float> values, std::span<const float> bootstrap_values, float gamma,
+                float lambda, std::vector<float>& advantages, std::vector<float>& returns);
 
 }  // namespace apprentice::learner::pofd

@@ -20,14 +20,18 @@ Optimiser ParseOptimiser(const Config& l, const std::string& name) {
 }  // namespace
 
 bool IsOnPolicyAlgorithm(const std::string& a) {
-  return a == "pofd-ppo" || a == "pofd-trpo" || a == "ppo" || a == "trpo" || a == "gail" || a == "bc";
+  return a == "pofd-ppo" || a == "pofd-trpo" || a == "ppo" || a == "trpo" || a == "gail" ||
+         a == "bc";
 }
 
 const char* OptimiserName(Optimiser o) {
   switch (o) {
-    case Optimiser::kPpo: return "ppo";
-    case Optimiser::kTrpo: return "trpo";
-    case Optimiser::kBc: return "bc";
+    case Optimiser::kPpo:
+      return "ppo";
+    case Optimiser::kTrpo:
+      return "trpo";
+    case Optimiser::kBc:
+      return "bc";
   }
   return "?";
 }
@@ -84,7 +88,8 @@ OnPolicySettings ReadOnPolicySettings(const Config& config) {
   } else {
     Bad(l, "discriminator", "'" + source + "' is not one of topic, local");
   }
-  s.wait_for_discriminator_s = l.Get<double>("wait_for_discriminator_s", s.wait_for_discriminator_s);
+  s.wait_for_discriminator_s =
+      l.Get<double>("wait_for_discriminator_s", s.wait_for_discriminator_s);
   s.discriminator_stale_s = l.Get<double>("discriminator_stale_s", s.discriminator_stale_s);
   s.demos_path = config.Get<std::string>("demos.path", "");
   s.demo_episodes = config.Get<int>("demos.episodes", 0);
@@ -98,7 +103,8 @@ OnPolicySettings ReadOnPolicySettings(const Config& config) {
   s.checkpoint_every_s = l.Get<double>("checkpoint.every_s", s.checkpoint_every_s);
   s.seed = l.Get<uint64_t>("seed", config.Get<uint64_t>("run.seed", 1));
 
-  if (s.batch_steps < 1 || s.batch_steps > (1u << 22)) Bad(l, "batch_steps", "must be in 1..4194304");
+  if (s.batch_steps < 1 || s.batch_steps > (1u << 22))
+    Bad(l, "batch_steps", "must be in 1..4194304");
   if (!(s.gamma > 0 && s.gamma <= 1)) Bad(l, "gamma", "must be in (0, 1]");
   if (!(s.gae_lambda >= 0 && s.gae_lambda <= 1)) Bad(l, "gae_lambda", "must be in [0, 1]");
   if (!(s.lambda2 >= 0) || !std::isfinite(s.lambda2)) Bad(l, "lambda2", "must be finite and >= 0");
@@ -110,7 +116,8 @@ OnPolicySettings ReadOnPolicySettings(const Config& config) {
   if (!(s.trpo.max_kl > 0)) Bad(l, "trpo.max_kl", "must be > 0");
   if (s.trpo.cg_iters < 1) Bad(l, "trpo.cg_iters", "must be >= 1");
   if (!(s.trpo.cg_damping >= 0)) Bad(l, "trpo.cg_damping", "must be >= 0");
-  if (!(s.trpo.backtrack_ratio > 0 && s.trpo.backtrack_ratio < 1)) Bad(l, "trpo.backtrack_ratio", "must be in (0, 1)");
+  if (!(s.trpo.backtrack_ratio > 0 && s.trpo.backtrack_ratio < 1))
+    Bad(l, "trpo.backtrack_ratio", "must be in (0, 1)");
   if (s.trpo.backtrack_iters < 1) Bad(l, "trpo.backtrack_iters", "must be >= 1");
   if (s.value.hidden.empty()) Bad(l, "value.hidden", "needs at least one layer");
   if (!(s.value.learning_rate > 0)) Bad(l, "value.learning_rate", "must be > 0");
@@ -120,10 +127,13 @@ OnPolicySettings ReadOnPolicySettings(const Config& config) {
   if (s.bc.minibatch < 1) Bad(l, "bc.minibatch", "must be >= 1");
   if (!(s.stats_period_s > 0)) Bad(l, "stats_period_s", "must be > 0");
   if (s.optimiser == Optimiser::kBc && s.demos_path.empty())
-    throw Error(ErrorCode::kConfig, config.source() + ": field 'demos.path': bc needs demonstrations");
-  if (s.uses_discriminator() && s.discriminator == DiscriminatorSource::kLocal && s.demos_path.empty())
     throw Error(ErrorCode::kConfig,
-                config.source() + ": field 'demos.path': a local discriminator needs demonstrations");
+                config.source() + ": field 'demos.path': bc needs demonstrations");
+  if (s.uses_discriminator() && s.discriminator == DiscriminatorSource::kLocal &&
+      s.demos_path.empty())
+    throw Error(
+        ErrorCode::kConfig,
+        config.source() + ": field 'demos.path': a local discriminator needs demonstrations");
   return s;
 }
 

@@ -52,12 +52,12 @@ struct BcSettings {
 struct OnPolicySettings {
   std::string algorithm;
   Optimiser optimiser = Optimiser::kPpo;
-  uint32_t batch_steps = 2048;   // env steps per iteration
-  uint32_t max_policy_lag = 0;   // accept chunks of versions ≥ current − lag
+  uint32_t batch_steps = 2048;  // env steps per iteration
+  uint32_t max_policy_lag = 0;  // accept chunks of versions ≥ current − lag
   float gamma = 0.99f;
   float gae_lambda = 0.97f;
-  float lambda2 = 0.0f;          // entropy weight λ2
-  float grad_clip = 0.5f;        // policy and value gradient-norm clip (0: off)
+  float lambda2 = 0.0f;    // entropy weight λ2
+  float grad_clip = 0.5f;  // policy and value gradient-norm clip (0: off)
   bool normalise_advantages = true;
   PpoSettings ppo;
   TrpoSettings trpo;
@@ -73,10 +73,12 @@ struct OnPolicySettings {
   uint64_t max_env_steps = 0;            // 0: never stop on this
   double collect_timeout_s = 60;         // longest wait for one batch before a warning
   double stats_period_s = 1;
-  std::string checkpoint_path;           // "" turns checkpoints off
+  std::string checkpoint_path;  // "" turns checkpoints off
   double checkpoint_every_s = 300;
   uint64_t seed = 1;
-  bool uses_discriminator() const { return optimiser != Optimiser::kBc && shaping.uses_discriminator(); }
+  bool uses_discriminator() const {
+    return optimiser != Optimiser::kBc && shaping.uses_discriminator();
+  }
 };
 
 bool IsOnPolicyAlgorithm(const std::string& algorithm);

@@ -1,12 +1,11 @@
 // apprentice-discriminator as a process over loopback DDS, fed by a fake actor in this test.
+#include <gtest/gtest.h>
 #include <signal.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
@@ -48,11 +47,12 @@ class DiscriminatorProcess : public ::testing::Test {
     demos_ = (dir_ / "demos.h5").string();
     demos::WriteDataset(demos_, testing::Dataset(1000, 0.6f, 0.5f, 1, 4, 1));
     config_ = (dir_ / "config.yaml").string();
-    std::ofstream(config_) << "run: {name: " << run_ << ", dir: " << dir_.string() << ", seed: 1}\n"
-                           << "task: {name: cartpole}\nalgorithm: pofd-ppo\ndemos: {path: " << demos_ << "}\n"
-                           << "discriminator: {hidden: [32, 32], batch_size: 128, round_steps: 256,\n"
-                           << "  min_policy_steps: 256, updates_per_round: 20, learning_rate: 0.001,\n"
-                           << "  stats_period_s: 0.2}\n";
+    std::ofstream(config_)
+        << "run: {name: " << run_ << ", dir: " << dir_.string() << ", seed: 1}\n"
+        << "task: {name: cartpole}\nalgorithm: pofd-ppo\ndemos: {path: " << demos_ << "}\n"
+        << "discriminator: {hidden: [32, 32], batch_size: 128, round_steps: 256,\n"
+        << "  min_policy_steps: 256, updates_per_round: 20, learning_rate: 0.001,\n"
+        << "  stats_period_s: 0.2}\n";
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Log(const std::string& name) const { return (dir_ / (name + ".log")).string(); }
@@ -66,7 +66,8 @@ TEST_F(DiscriminatorProcess, HelpAndUsageErrors) {
   EXPECT_NE(ReadText(Log("help")).find("--config"), std::string::npos);
   EXPECT_EQ(RunToExit("--no-such-flag", Log("flag")), 2);
   const std::string bad = (dir_ / "bad.yaml").string();
-  std::ofstream(bad) << "run: {name: x}\ntask: {name: cartpole}\nalgorithm: pofd-ppo\n";  // no demos
+  std::ofstream(bad)
+      << "run: {name: x}\ntask: {name: cartpole}\nalgorithm: pofd-ppo\n";  // no demos
   EXPECT_EQ(RunToExit("--config '" + bad + "'", Log("nodemos")), 2);
   EXPECT_NE(ReadText(Log("nodemos")).find("demos"), std::string::npos);
   const std::string missing = (dir_ / "missing.yaml").string();
@@ -110,7 +111,8 @@ TEST_F(DiscriminatorProcess, TrainsOnChunksPublishesVersionsAndCheckpointsOnSigt
   dds::Reader<dds::DiscriminatorWeights> weights(observer);
   dds::Reader<dds::DiscriminatorStats> stats(observer);
   FakeActor actor(run_);
-  ChildProcess server("/bin/sh", {"-c", Shell("--config '" + config_ + "' --id discriminator", Log("server"))});
+  ChildProcess server(
+      "/bin/sh", {"-c", Shell("--config '" + config_ + "' --id discriminator", Log("server"))});
   ASSERT_TRUE(actor.writer.WaitForReaders(1, 20s)) << ReadText(Log("server"));
   std::this_thread::sleep_for(300ms);
 
@@ -119,7 +121,8 @@ TEST_F(DiscriminatorProcess, TrainsOnChunksPublishesVersionsAndCheckpointsOnSigt
   uint64_t newest = 0, updates = 0;
   double expert_acc = 0, policy_acc = 0, ignored = 0;
   const auto deadline = std::chrono::steady_clock::now() + 40s;
-  while (std::chrono::steady_clock::now() < deadline && (newest < 6 || expert_acc < 0.9 || policy_acc < 0.9)) {
+  while (std::chrono::steady_clock::now() < deadline &&
+         (newest < 6 || expert_acc < 0.9 || policy_acc < 0.9)) {
     actor.Publish(128, -0.6f, false, 1);
     weights.Take([&](const dds::DiscriminatorWeights& w) {
       EXPECT_GT(w.version, newest);  // versions only grow
@@ -149,7 +152,9 @@ TEST_F(DiscriminatorProcess, TrainsOnChunksPublishesVersionsAndCheckpointsOnSigt
   // --resume: the restored weights are published at once, before any new chunk.
   dds::Node late({0, run_, "late"});
   dds::Reader<dds::DiscriminatorWeights> late_weights(late);
-  ChildProcess resumed("/bin/sh", {"-c", Shell("--config '" + config_ + "' --id discriminator --resume", Log("resumed"))});
+  ChildProcess resumed(
+      "/bin/sh",
+      {"-c", Shell("--config '" + config_ + "' --id discriminator --resume", Log("resumed"))});
   uint64_t restored = 0;
   const auto until = std::chrono::steady_clock::now() + 20s;
   while (restored == 0 && std::chrono::steady_clock::now() < until) {

@@ -1,8 +1,8 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "core/common/error.h"
 #include "core/shaping/reward_shaping.h"
@@ -47,8 +47,10 @@ TEST(DiscriminatorTrainer, SeparatesTwoKnownDistributions) {
   testing::Cloud(500, 3, 1, 0.6f, 0.5f, 10, eo, ea);
   testing::Cloud(500, 3, 1, -0.6f, 0.5f, 11, po, pa);
   auto& m = t.model();
-  const nets::RowVector le = m.Logits(nets::ConstMatrixMap(eo.data(), 3, 500), nets::ConstMatrixMap(ea.data(), 1, 500));
-  const nets::RowVector lp = m.Logits(nets::ConstMatrixMap(po.data(), 3, 500), nets::ConstMatrixMap(pa.data(), 1, 500));
+  const nets::RowVector le =
+      m.Logits(nets::ConstMatrixMap(eo.data(), 3, 500), nets::ConstMatrixMap(ea.data(), 1, 500));
+  const nets::RowVector lp =
+      m.Logits(nets::ConstMatrixMap(po.data(), 3, 500), nets::ConstMatrixMap(pa.data(), 1, 500));
   EXPECT_GT((le.array() > 0).cast<double>().mean(), 0.95);
   EXPECT_GT((lp.array() < 0).cast<double>().mean(), 0.95);
   double be = 0, bp = 0;
@@ -88,7 +90,8 @@ TEST(DiscriminatorTrainer, WindowKeepsTheNewestSteps) {
 }
 
 TEST(DiscriminatorTrainer, CheckpointRoundTripsAndCorruptionIsRefused) {
-  const auto dir = std::filesystem::temp_directory_path() / apprentice::testing::UniqueRunId("disc-ckpt");
+  const auto dir =
+      std::filesystem::temp_directory_path() / apprentice::testing::UniqueRunId("disc-ckpt");
   const std::string path = (dir / "d.ckpt").string();
   DiscriminatorTrainer a(Settings(), testing::Spec(), testing::Dataset(500, 0.5f, 0.5f, 1));
   std::vector<float> obs, act;
@@ -139,10 +142,10 @@ TEST(DiscriminatorSettings, ReadsKeysAndRejectsBadOnes) {
   EXPECT_EQ(s.checkpoint_path, "runs/r1/checkpoints/discriminator.ckpt");
   for (const char* bad : {"discriminator: {batch_size: 0}", "discriminator: {learning_rate: -1}",
                           "discriminator: {min_policy_steps: 100000}", "demos: {path: ''}"}) {
-    Config merged = Config::FromString(std::string("task: {name: cartpole}\n") +
-                                           (std::string(bad).rfind("demos", 0) == 0 ? "" : "demos: {path: d.h5}\n") +
-                                           bad,
-                                       "b.yaml");
+    Config merged = Config::FromString(
+        std::string("task: {name: cartpole}\n") +
+            (std::string(bad).rfind("demos", 0) == 0 ? "" : "demos: {path: d.h5}\n") + bad,
+        "b.yaml");
     try {
       ReadDiscriminatorSettings(merged);
       ADD_FAILURE() << "accepted " << bad;

@@ -21,8 +21,8 @@ inline envs::EnvSpec Spec(int obs = 3, int act = 1) {
 }
 
 // rows × (obs + act) values drawn from N(mean, sigma²) per dimension (actions clipped to ±1).
-inline void Cloud(int rows, int obs, int act, float mean, float sigma, uint64_t seed, std::vector<float>& o,
-                  std::vector<float>& a) {
+inline void Cloud(int rows, int obs, int act, float mean, float sigma, uint64_t seed,
+                  std::vector<float>& o, std::vector<float>& a) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<float> n(mean, sigma);
   o.resize(size_t(rows) * obs);
@@ -31,7 +31,8 @@ inline void Cloud(int rows, int obs, int act, float mean, float sigma, uint64_t 
   for (auto& v : a) v = std::max(-1.0f, std::min(1.0f, n(rng) * 0.5f));
 }
 
-inline demos::DemoDataset Dataset(int rows, float mean, float sigma, uint64_t seed, int obs = 3, int act = 1) {
+inline demos::DemoDataset Dataset(int rows, float mean, float sigma, uint64_t seed, int obs = 3,
+                                  int act = 1) {
   demos::DemoDataset d;
   d.task = "synthetic";
   d.obs_dim = obs;

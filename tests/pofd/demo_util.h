@@ -15,7 +15,8 @@ namespace apprentice::pofd_testing {
 // A linear balancer on the pole angle and rates: push right when 3θ + θ̇ + 0.1x + 0.3ẋ > 0.
 // With probability `slip` it takes the other action (an imperfect demonstrator). Actions are the
 // bin centres ±0.5 of the discrete task. Records `episodes` episodes of `task`.
-inline demos::DemoDataset ScriptedCartPole(const std::string& task, int episodes, double slip, uint64_t seed) {
+inline demos::DemoDataset ScriptedCartPole(const std::string& task, int episodes, double slip,
+                                           uint64_t seed) {
   auto env = envs::MakeEnv(task);
   const auto& spec = env->spec();
   demos::DemoDataset d;

@@ -6,8 +6,9 @@
 // 2. Each method on the sparse task for --steps env steps; every --eval-every iterations the
 //    greedy policy's dense return (mean of 3 episodes) goes to DIR/<task>.csv.
 // 3. DIR/<task>.png: the curves. Last stdout line:
-//    BENCH task=<task> demo=<return> pofd-ppo=<final> pofd-trpo=<final> ppo=<final> gail=<final> steps=<n>
-//    (final = mean of the last three evaluations).
+//    BENCH task=<task> demo=<return> pofd-ppo=<final> pofd-trpo=<final> ppo=<final> gail=<final>
+//    steps=<n> (final = mean of the last three evaluations).
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,15 +18,13 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "core/common/error.h"
 #include "core/demos/reader.h"
 #include "core/demos/writer.h"
 #include "core/envs/registry.h"
 #include "core/nets/serialisation.h"
-#include "core/policy/acting_policy.h"
 #include "core/plot/line_plot.h"
+#include "core/policy/acting_policy.h"
 #include "learner/pofd/iteration.h"
 
 using namespace apprentice;
@@ -39,21 +38,24 @@ std::string DenseTask(const std::string& sparse) {
   if (sparse == "cartpole-sparse2") return "cartpole";
   if (sparse == "walker2d-sparse3") return "walker2d";
   if (sparse == "halfcheetah-sparse3") return "halfcheetah";
-  throw apprentice::Error(apprentice::ErrorCode::kConfig, "pofd_bench: no dense task known for " + sparse);
+  throw apprentice::Error(apprentice::ErrorCode::kConfig,
+                          "pofd_bench: no dense task known for " + sparse);
 }
 
 std::string Common(uint64_t seed, int batch) {
   return "run: {seed: " + std::to_string(seed) + "}\n" +
          "learner: {batch_steps: " + std::to_string(batch) +
-         ", gamma: 0.99, gae_lambda: 0.97, discriminator: local, ppo: {epochs: 10, minibatch: 64}}\n"
-         "discriminator: {batch_size: 256, updates_per_round: 10, min_policy_steps: 1, window_steps: " +
+         ", gamma: 0.99, gae_lambda: 0.97, discriminator: local, ppo: {epochs: 10, minibatch: "
+         "64}}\n"
+         "discriminator: {batch_size: 256, updates_per_round: 10, min_policy_steps: 1, "
+         "window_steps: " +
          std::to_string(batch) + "}\n";
 }
 
-demos::DemoDataset MakeDemo(const std::string& dense, uint64_t expert_steps, int batch, uint64_t seed,
-                            double* expert_return) {
-  const Config config = Config::FromString("task: {name: " + dense + "}\nalgorithm: ppo\n" + Common(seed, batch),
-                                           "expert.yaml");
+demos::DemoDataset MakeDemo(const std::string& dense, uint64_t expert_steps, int batch,
+                            uint64_t seed, double* expert_return) {
+  const Config config = Config::FromString(
+      "task: {name: " + dense + "}\nalgorithm: ppo\n" + Common(seed, batch), "expert.yaml");
   LocalRunner expert(config, 8);
   while (expert.env_steps() < expert_steps) expert.Iterate();
   *expert_return = expert.Evaluate(3, 4242);
@@ -102,7 +104,8 @@ int main(int argc, char** argv) {
   app.add_option("--task", task, "sparse task");
   app.add_option("--steps", steps, "env steps per method");
   app.add_option("--expert-steps", expert_steps, "dense PPO steps for the demonstrator");
-  app.add_option("--demos", demos_path, "use this demonstration file instead of training a demonstrator");
+  app.add_option("--demos", demos_path,
+                 "use this demonstration file instead of training a demonstrator");
   app.add_option("--batch", batch, "env steps per iteration");
   app.add_option("--eval-every", eval_every, "iterations between evaluations");
   app.add_option("--methods", methods, "algorithms to compare");
@@ -122,21 +125,28 @@ int main(int argc, char** argv) {
       const demos::DemoDataset d = MakeDemo(dense, expert_steps, batch, seed, &expert_return);
       demos_path = out + "/" + task + "-demo.h5";
       demos::WriteDataset(demos_path, d);
-      std::printf("%s: demonstrator = PPO on %s for %llu steps, greedy return %.1f; demonstration %zu steps, "
-                  "dense return %.1f (%.0f s)\n",
-                  task.c_str(), dense.c_str(), static_cast<unsigned long long>(expert_steps), expert_return, d.size(),
-                  d.episode_returns[0], std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      std::printf(
+          "%s: demonstrator = PPO on %s for %llu steps, greedy return %.1f; demonstration %zu "
+          "steps, "
+          "dense return %.1f (%.0f s)\n",
+          task.c_str(), dense.c_str(), static_cast<unsigned long long>(expert_steps), expert_return,
+          d.size(), d.episode_returns[0],
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     const double demo_return = demos::ReadDataset(demos_path).ComputeEpisodeReturns().at(0);
     std::ofstream csv(out + "/" + task + ".csv");
     csv << "task,method,iteration,env_steps,eval_dense_return,train_dense_return,wall_s\n";
-    plot::Panel panel{task + " (one demonstration, return " + std::to_string(static_cast<int>(demo_return)) + ")",
-                      "env steps", "greedy dense return", {}};
+    plot::Panel panel{
+        task + " (one demonstration, return " + std::to_string(static_cast<int>(demo_return)) + ")",
+        "env steps",
+        "greedy dense return",
+        {}};
     std::map<std::string, double> finals;
     for (const auto& method : methods) {
-      Config config = Config::FromString("task: {name: " + task + "}\nalgorithm: " + method +
-                                             "\ndemos: {path: " + demos_path + "}\n" + Common(seed, batch),
-                                         method + ".yaml");
+      Config config =
+          Config::FromString("task: {name: " + task + "}\nalgorithm: " + method +
+                                 "\ndemos: {path: " + demos_path + "}\n" + Common(seed, batch),
+                             method + ".yaml");
       for (const auto& o : overrides) config.ApplyOverride(o);
       LocalRunner runner(config, envs_per_run);
       plot::Series series{method, {}, {}};
@@ -146,17 +156,20 @@ int main(int argc, char** argv) {
         const IterationLog log = runner.Iterate();
         if (it % eval_every == 0 || runner.env_steps() >= steps) {
           const double eval = runner.Evaluate(3, 4242 + it);
-          const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double wall =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           csv << task << "," << method << "," << it << "," << log.env_steps << "," << eval << ","
               << log.episodes.mean_dense() << "," << wall << "\n";
           csv.flush();
           series.x.push_back(static_cast<double>(log.env_steps));
           series.y.push_back(eval);
           evals.push_back(eval);
-          std::printf("  %s %s it %llu steps %llu eval %.1f train %.1f D %.2f/%.2f bonus %.3f (%.0f s)\n",
-                      task.c_str(), method.c_str(), static_cast<unsigned long long>(it),
-                      static_cast<unsigned long long>(log.env_steps), eval, log.episodes.mean_dense(),
-                      log.discriminator.expert_accuracy, log.discriminator.policy_accuracy, log.mean_bonus, wall);
+          std::printf(
+              "  %s %s it %llu steps %llu eval %.1f train %.1f D %.2f/%.2f bonus %.3f (%.0f s)\n",
+              task.c_str(), method.c_str(), static_cast<unsigned long long>(it),
+              static_cast<unsigned long long>(log.env_steps), eval, log.episodes.mean_dense(),
+              log.discriminator.expert_accuracy, log.discriminator.policy_accuracy, log.mean_bonus,
+              wall);
           std::fflush(stdout);
         }
       }

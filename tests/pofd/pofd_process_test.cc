@@ -2,6 +2,7 @@
 // apprentice-actor on sparse CartPole with one demonstration made here. The learner must take
 // the discriminator's weights (shaping on), and when the discriminator process is killed it must
 // go on training with the last weights, flagging the warning on LearnerStats.extra.
+#include <gtest/gtest.h>
 #include <signal.h>
 
 #include <chrono>
@@ -10,8 +11,6 @@
 #include <map>
 #include <memory>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
@@ -49,12 +48,13 @@ class PofdCluster : public ::testing::Test {
     const std::string demos = (dir_ / "demo.h5").string();
     demos::WriteDataset(demos, pofd_testing::ScriptedCartPole("cartpole", 1, 0.05, 3));
     config_ = (dir_ / "config.yaml").string();
-    std::ofstream(config_) << "run: {name: " << run_ << ", dir: " << dir_.string() << ", seed: 1}\n"
-                           << "task: {name: cartpole-sparse2}\nalgorithm: pofd-ppo\ndemos: {path: " << demos << "}\n"
-                           << "actor: {envs: 4, chunk_length: 64}\n"
-                           << "learner: {batch_steps: 512, max_policy_lag: 1, stats_period_s: 0.2,\n"
-                           << "  wait_for_discriminator_s: 30, discriminator_stale_s: 2, ppo: {epochs: 2}}\n"
-                           << "discriminator: {round_steps: 256, min_policy_steps: 256, stats_period_s: 0.2}\n";
+    std::ofstream(config_)
+        << "run: {name: " << run_ << ", dir: " << dir_.string() << ", seed: 1}\n"
+        << "task: {name: cartpole-sparse2}\nalgorithm: pofd-ppo\ndemos: {path: " << demos << "}\n"
+        << "actor: {envs: 4, chunk_length: 64}\n"
+        << "learner: {batch_steps: 512, max_policy_lag: 1, stats_period_s: 0.2,\n"
+        << "  wait_for_discriminator_s: 30, discriminator_stale_s: 2, ppo: {epochs: 2}}\n"
+        << "discriminator: {round_steps: 256, min_policy_steps: 256, stats_period_s: 0.2}\n";
     node_ = std::make_unique<dds::Node>(dds::NodeOptions{0, run_, "observer"});
     stats_ = std::make_unique<dds::Reader<dds::LearnerStats>>(*node_);
   }
@@ -65,10 +65,12 @@ class PofdCluster : public ::testing::Test {
     if (!HasFailure()) std::filesystem::remove_all(dir_);
   }
 
-  ChildProcess& Start(const std::string& name, const std::string& bin, const std::string& extra = "") {
-    const std::string cmd = "exec '" + bin + "' --config '" + config_ + "' --id " + name + " " + extra + " >'" +
-                            Log(name) + "' 2>&1";
-    children_[name] = std::make_unique<ChildProcess>("/bin/sh", std::vector<std::string>{"-c", cmd});
+  ChildProcess& Start(const std::string& name, const std::string& bin,
+                      const std::string& extra = "") {
+    const std::string cmd = "exec '" + bin + "' --config '" + config_ + "' --id " + name + " " +
+                            extra + " >'" + Log(name) + "' 2>&1";
+    children_[name] =
+        std::make_unique<ChildProcess>("/bin/sh", std::vector<std::string>{"-c", cmd});
     return *children_[name];
   }
   std::string Log(const std::string& name) const { return (dir_ / (name + ".log")).string(); }
@@ -93,7 +95,8 @@ class PofdCluster : public ::testing::Test {
         last.updates = s.updates;
         last.policy_version = s.policy_version;
         last.discriminator_version = s.discriminator_version;
-        for (const auto& e : dds::View(s.extra)) last.extra[std::string(dds::GetString(e.name))] = e.value;
+        for (const auto& e : dds::View(s.extra))
+          last.extra[std::string(dds::GetString(e.name))] = e.value;
         done = done || pred(last);
       });
       if (done) return last;
@@ -114,7 +117,9 @@ TEST_F(PofdCluster, LearnerUsesDiscriminatorWeightsAndGoesOnWhenItDies) {
   Start("actor-0", APPRENTICE_ACTOR_BIN);
 
   const Snapshot shaped = WaitFor(
-      [](const Snapshot& s) { return s.Extra("shaping_active") == 1 && s.discriminator_version >= 2 && s.updates >= 3; },
+      [](const Snapshot& s) {
+        return s.Extra("shaping_active") == 1 && s.discriminator_version >= 2 && s.updates >= 3;
+      },
       90s);
   ASSERT_EQ(shaped.Extra("shaping_active"), 1) << Logs();
   EXPECT_GE(shaped.discriminator_version, 2u);
@@ -125,12 +130,14 @@ TEST_F(PofdCluster, LearnerUsesDiscriminatorWeightsAndGoesOnWhenItDies) {
   disc.Signal(SIGKILL);  // no checkpoint, no goodbye: the writer just disappears
   ASSERT_TRUE(disc.Wait(5s).has_value());
   // DDS notices a killed process when its lease expires (about 10 s in Cyclone's default).
-  const Snapshot warned = WaitFor([](const Snapshot& s) { return s.Extra("discriminator_alive") == 0; }, 40s);
+  const Snapshot warned =
+      WaitFor([](const Snapshot& s) { return s.Extra("discriminator_alive") == 0; }, 40s);
   ASSERT_EQ(warned.Extra("discriminator_alive"), 0) << Logs();
   EXPECT_EQ(warned.Extra("discriminator_stale"), 1);
   const uint64_t at_warning = warned.updates;
   const uint64_t d_version = warned.discriminator_version;
-  const Snapshot later = WaitFor([&](const Snapshot& s) { return s.updates >= at_warning + 3; }, 60s);
+  const Snapshot later =
+      WaitFor([&](const Snapshot& s) { return s.updates >= at_warning + 3; }, 60s);
   EXPECT_GE(later.updates, at_warning + 3) << Logs();
   EXPECT_EQ(later.Extra("shaping_active"), 1);  // still shaping, with the last weights
   EXPECT_EQ(later.discriminator_version, d_version);

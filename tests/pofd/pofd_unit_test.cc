@@ -1,10 +1,10 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/common/error.h"
 #include "core/envs/registry.h"
@@ -53,7 +53,8 @@ Chunk MakeChunk(float first_obs, std::vector<float> rewards, std::vector<uint8_t
     const bool ends = (flags[i] & (kTerminated | kTruncated)) != 0;
     if (ends || i + 1 == t) {
       c.bounds.push_back(static_cast<uint32_t>(i));
-      c.boot.push_back(ends ? 1000.0f + first_obs + i : first_obs + static_cast<float>(i) + 1);  // next obs
+      c.boot.push_back(ends ? 1000.0f + first_obs + i
+                            : first_obs + static_cast<float>(i) + 1);  // next obs
     }
   }
   c.rew = std::move(rewards);
@@ -73,8 +74,10 @@ TEST(Gae, MatchesAHandComputedRecursionWithTerminationTruncationAndLinks) {
   EXPECT_EQ(batch.links(), 1u);
   // V(s) = 0.1 · obs for the batch's observations, V(bootstrap) = 0.1 · that obs too.
   std::vector<float> values, boot;
-  for (size_t i = 0; i < batch.size(); ++i) values.push_back(0.1f * batch.obs()(0, static_cast<Eigen::Index>(i)));
-  for (Eigen::Index i = 0; i < batch.bootstrap_obs().cols(); ++i) boot.push_back(0.1f * batch.bootstrap_obs()(0, i));
+  for (size_t i = 0; i < batch.size(); ++i)
+    values.push_back(0.1f * batch.obs()(0, static_cast<Eigen::Index>(i)));
+  for (Eigen::Index i = 0; i < batch.bootstrap_obs().cols(); ++i)
+    boot.push_back(0.1f * batch.bootstrap_obs()(0, i));
   const float g = 0.9f, l = 0.8f;
   std::vector<float> adv, ret;
   ComputeGae(batch, batch.rewards(), values, boot, g, l, adv, ret);
@@ -84,9 +87,9 @@ TEST(Gae, MatchesAHandComputedRecursionWithTerminationTruncationAndLinks) {
   double d[7];
   d[6] = r[6] + g * (0.1 * (1000 + 3 + 3)) - v[6];  // truncated: bootstrap from the final obs
   d[5] = r[5] + g * v[6] - v[5];
-  d[4] = r[4] - v[4];                               // terminated: no bootstrap
+  d[4] = r[4] - v[4];  // terminated: no bootstrap
   d[3] = r[3] + g * v[4] - v[3];
-  d[2] = r[2] + g * (0.1 * 3) - v[2];               // chunk edge: V(next obs) = V(3)
+  d[2] = r[2] + g * (0.1 * 3) - v[2];  // chunk edge: V(next obs) = V(3)
   d[1] = r[1] + g * v[2] - v[1];
   d[0] = r[0] + g * v[1] - v[0];
   double e[7];
@@ -107,15 +110,17 @@ TEST(Gae, DoesNotLinkChunksOfAnotherEpisodeOrStateOrStream) {
   RolloutBatch batch(1, 1);
   const Chunk a = MakeChunk(0, {0, 0}, {kFirst, 0});
   batch.Append(a.View("actor-0", 1));
-  batch.Append(MakeChunk(2, {0, 0}, {0, 0}).View("actor-1", 1));  // another stream
-  batch.Append(MakeChunk(9, {0, 0}, {0, 0}).View("actor-0", 1));  // not the state a ended in
+  batch.Append(MakeChunk(2, {0, 0}, {0, 0}).View("actor-1", 1));   // another stream
+  batch.Append(MakeChunk(9, {0, 0}, {0, 0}).View("actor-0", 1));   // not the state a ended in
   batch.Append(MakeChunk(11, {0, 0}, {0, 0}).View("actor-0", 2));  // another episode
   EXPECT_EQ(batch.links(), 0u);
-  for (int64_t c : {batch.continuation()[1], batch.continuation()[3], batch.continuation()[5]}) EXPECT_EQ(c, -1);
+  for (int64_t c : {batch.continuation()[1], batch.continuation()[3], batch.continuation()[5]})
+    EXPECT_EQ(c, -1);
 }
 
 Config BaseConfig(const std::string& algorithm, const std::string& extra = "") {
-  return Config::FromString("task: {name: cartpole}\nalgorithm: " + algorithm + "\n" + extra, "test.yaml");
+  return Config::FromString("task: {name: cartpole}\nalgorithm: " + algorithm + "\n" + extra,
+                            "test.yaml");
 }
 
 TEST(Settings, AlgorithmDefaultsAndErrors) {
@@ -138,7 +143,8 @@ TEST(Settings, AlgorithmDefaultsAndErrors) {
   EXPECT_THROW(ReadOnPolicySettings(BaseConfig("bc")), Error);  // no demos.path
   EXPECT_THROW(ReadOnPolicySettings(BaseConfig("ppo", "learner: {gamma: 1.5}")), Error);
   EXPECT_THROW(ReadOnPolicySettings(BaseConfig("ppo", "learner: {optimiser: sgd}")), Error);
-  EXPECT_THROW(ReadOnPolicySettings(BaseConfig("pofd-ppo", "learner: {discriminator: local}")), Error);
+  EXPECT_THROW(ReadOnPolicySettings(BaseConfig("pofd-ppo", "learner: {discriminator: local}")),
+               Error);
   try {
     ReadOnPolicySettings(BaseConfig("trpo", "learner: {trpo: {max_kl: -1}}"));
     ADD_FAILURE();
@@ -180,8 +186,10 @@ RolloutBatch RandomBatch(OnPolicyAgent& agent, int steps, uint64_t seed) {
 
 TEST(Trpo, StepSatisfiesTheKlBoundAndImprovesTheSurrogate) {
   const Config config = Config::FromString(
-      "task: {name: inverted-double-pendulum}\nalgorithm: trpo\npolicy: {normalise_observations: false}\n"
-      "learner: {value: {epochs: 1}}", "t");
+      "task: {name: inverted-double-pendulum}\nalgorithm: trpo\npolicy: {normalise_observations: "
+      "false}\n"
+      "learner: {value: {epochs: 1}}",
+      "t");
   const auto spec = envs::MakeEnv("inverted-double-pendulum")->spec();
   const OnPolicySettings s = ReadOnPolicySettings(config);
   for (uint64_t seed : {1u, 2u, 3u}) {
@@ -199,7 +207,8 @@ TEST(Trpo, StepSatisfiesTheKlBoundAndImprovesTheSurrogate) {
     EXPECT_GT(r.expected_improvement, 0.0);
     agent.policy().Forward(obs);
     nets::RowVector kl;
-    nets::DiagGaussianKl(mean_old, log_std_old, agent.policy().mean(), agent.policy().log_std(), kl);
+    nets::DiagGaussianKl(mean_old, log_std_old, agent.policy().mean(), agent.policy().log_std(),
+                         kl);
     const double mean_kl = kl.mean();
     EXPECT_LE(mean_kl, s.trpo.max_kl * (1 + 1e-3)) << "seed " << seed;
     EXPECT_NEAR(mean_kl, r.kl, 1e-6);
@@ -214,8 +223,11 @@ TEST(Trpo, TighterRadiusGivesSmallerSteps) {
   double kls[2];
   int i = 0;
   for (const char* kl : {"0.01", "0.0001"}) {
-    const Config config = Config::FromString(std::string("task: {name: inverted-double-pendulum}\nalgorithm: trpo\n"
-                                                         "learner: {trpo: {max_kl: ") + kl + "}}", "t");
+    const Config config =
+        Config::FromString(std::string("task: {name: inverted-double-pendulum}\nalgorithm: trpo\n"
+                                       "learner: {trpo: {max_kl: ") +
+                               kl + "}}",
+                           "t");
     OnPolicyAgent agent(ReadOnPolicySettings(config), policy::ReadPolicyConfig(config, spec), 5);
     RolloutBatch batch = RandomBatch(agent, 800, 5);
     const UpdateReport r = agent.Update(batch);
@@ -229,8 +241,10 @@ TEST(Ppo, ClippedUpdatesMoveThePolicyTowardsHigherAdvantage) {
   // Reward −|a − obs0/2| per step, no discounting (γ → 0, λ 0): A_t ≈ r_t − V(s_t), a contextual
   // bandit. Fresh on-policy batches from the current policy each iteration.
   const Config config = Config::FromString(
-      "task: {name: inverted-double-pendulum}\nalgorithm: ppo\npolicy: {normalise_observations: false}\n"
-      "learner: {gamma: 0.01, gae_lambda: 0.0}", "t");
+      "task: {name: inverted-double-pendulum}\nalgorithm: ppo\npolicy: {normalise_observations: "
+      "false}\n"
+      "learner: {gamma: 0.01, gae_lambda: 0.0}",
+      "t");
   const auto spec = envs::MakeEnv("inverted-double-pendulum")->spec();
   OnPolicyAgent agent(ReadOnPolicySettings(config), policy::ReadPolicyConfig(config, spec), 3);
   RolloutBatch probe = RandomBatch(agent, 2000, 99);
@@ -253,7 +267,8 @@ TEST(Ppo, ClippedUpdatesMoveThePolicyTowardsHigherAdvantage) {
 TEST(Bc, LearnsTheDemonstratedActions) {
   const demos::DemoDataset demo = pofd_testing::ScriptedCartPole("cartpole", 2, 0.0, 4);
   const auto spec = envs::MakeEnv("cartpole")->spec();
-  const Config config = Config::FromString("task: {name: cartpole}\nalgorithm: bc\ndemos: {path: unused.h5}", "t");
+  const Config config =
+      Config::FromString("task: {name: cartpole}\nalgorithm: bc\ndemos: {path: unused.h5}", "t");
   OnPolicyAgent agent(ReadOnPolicySettings(config), policy::ReadPolicyConfig(config, spec), 1);
   agent.SetDemonstrations(demo);
   const double first = agent.BcUpdate(1).policy_loss;
@@ -261,12 +276,14 @@ TEST(Bc, LearnsTheDemonstratedActions) {
   for (int i = 0; i < 10; ++i) r = agent.BcUpdate(200);
   EXPECT_LT(r.policy_loss, first - 0.5);
   // The mean action has the demonstrated sign on most demonstration states.
-  nets::Matrix obs = nets::ConstMatrixMap(demo.observations.data(), 4, static_cast<Eigen::Index>(demo.size()));
+  nets::Matrix obs =
+      nets::ConstMatrixMap(demo.observations.data(), 4, static_cast<Eigen::Index>(demo.size()));
   nets::Matrix norm;
   agent.normaliser().Normalise(obs, norm);
   agent.policy().Forward(norm);
   int agree = 0;
-  for (size_t i = 0; i < demo.size(); ++i) agree += (agent.policy().mean()(0, i) > 0) == (demo.actions[i] > 0);
+  for (size_t i = 0; i < demo.size(); ++i)
+    agree += (agent.policy().mean()(0, i) > 0) == (demo.actions[i] > 0);
   EXPECT_GT(agree, static_cast<int>(0.9 * demo.size()));
 }
 
@@ -274,7 +291,8 @@ TEST(Agent, StateRoundTrips) {
   const Config config = BaseConfig("ppo");
   const auto spec = envs::MakeEnv("cartpole")->spec();
   const auto s = ReadOnPolicySettings(config);
-  OnPolicyAgent a(s, policy::ReadPolicyConfig(config, spec), 1), b(s, policy::ReadPolicyConfig(config, spec), 2);
+  OnPolicyAgent a(s, policy::ReadPolicyConfig(config, spec), 1),
+      b(s, policy::ReadPolicyConfig(config, spec), 2);
   RolloutBatch batch = RandomBatch(a, 256, 1);
   a.Update(batch);
   a.ObserveBatch(batch);
@@ -297,7 +315,8 @@ TEST(Configs, EveryOnPolicyConfigOfTheRepositoryReads) {
   const char* src = std::getenv("APPRENTICE_SOURCE_DIR");
   ASSERT_NE(src, nullptr);
   int read = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(src) / "configs")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(src) / "configs")) {
     const std::string name = entry.path().filename().string();
     if (entry.path().extension() != ".yaml") continue;
     const Config c = Config::LoadFile(entry.path().string());

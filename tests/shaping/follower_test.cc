@@ -1,9 +1,9 @@
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <memory>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/dds/node.h"
 #include "core/dds/sequence.h"
@@ -87,7 +87,8 @@ TEST(DiscriminatorFollower, KeepsTheLastWeightsWhenTheServerDiesAndTakesNewOnes)
 
   server.reset();  // the discriminator process dies
   const auto deadline = std::chrono::steady_clock::now() + 5s;
-  while (follower.alive() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  while (follower.alive() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
   EXPECT_FALSE(follower.alive());
   EXPECT_TRUE(follower.stale());
   EXPECT_FALSE(follower.Poll());

@@ -1,8 +1,8 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/common/error.h"
 #include "core/dds/sequence.h"
@@ -100,9 +100,10 @@ TEST(Lambda1Schedule, ConstantLinearExponential) {
 }
 
 TEST(ShapingSettings, ReadsDefaultsAndRejectsBadValues) {
-  Config c = Config::FromString("learner: {shaping: {lambda1: 0.2, schedule: linear, lambda1_final: 0.05, "
-                                "schedule_steps: 1000}}",
-                                "test.yaml");
+  Config c = Config::FromString(
+      "learner: {shaping: {lambda1: 0.2, schedule: linear, lambda1_final: 0.05, "
+      "schedule_steps: 1000}}",
+      "test.yaml");
   const ShapingSettings s = ReadShapingSettings(c.Section("learner"));
   EXPECT_FLOAT_EQ(s.lambda1.initial, 0.2f);
   EXPECT_FLOAT_EQ(s.At(500).lambda1, 0.125f);
@@ -114,9 +115,10 @@ TEST(ShapingSettings, ReadsDefaultsAndRejectsBadValues) {
   EXPECT_FLOAT_EQ(gail.env_weight, 0.0f);
   EXPECT_FALSE(ReadShapingSettings(Config().Section("learner")).uses_discriminator());
 
-  for (const char* bad : {"learner: {shaping: {lambda1: -1}}", "learner: {shaping: {schedule: cosine}}",
-                          "learner: {shaping: {schedule: exponential, lambda1: 0.1, lambda1_final: 0}}",
-                          "learner: {shaping: {lambda1: lots}}"}) {
+  for (const char* bad :
+       {"learner: {shaping: {lambda1: -1}}", "learner: {shaping: {schedule: cosine}}",
+        "learner: {shaping: {schedule: exponential, lambda1: 0.1, lambda1_final: 0}}",
+        "learner: {shaping: {lambda1: lots}}"}) {
     try {
       ReadShapingSettings(Config::FromString(bad, "bad.yaml").Section("learner"));
       ADD_FAILURE() << "accepted " << bad;
@@ -193,8 +195,11 @@ TEST(DiscriminatorModel, LoadsWeightsAndNormaliserFromAMessage) {
 
 TEST(DiscriminatorModel, RejectsBadConfig) {
   const envs::EnvSpec spec = Spec(3, 2);
-  EXPECT_THROW(ReadDiscriminatorSpec(Config::FromString("discriminator: {hidden: []}", "x"), spec), Error);
-  EXPECT_THROW(ReadDiscriminatorSpec(Config::FromString("discriminator: {activation: swish}", "x"), spec), Error);
+  EXPECT_THROW(ReadDiscriminatorSpec(Config::FromString("discriminator: {hidden: []}", "x"), spec),
+               Error);
+  EXPECT_THROW(
+      ReadDiscriminatorSpec(Config::FromString("discriminator: {activation: swish}", "x"), spec),
+      Error);
 }
 
 }  // namespace
