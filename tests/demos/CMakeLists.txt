@@ -1,2 +1,5 @@
 apprentice_test(demos_dataset_test SOURCES dataset_test.cc DEPS apprentice_demos LABELS unit)
 apprentice_test(demos_hdf5_test SOURCES hdf5_test.cc DEPS apprentice_demos LABELS unit)
+apprentice_test(demos_tools_test SOURCES demo_tools_test.cc DEPS apprentice_demo_tools LABELS unit)
+apprentice_test(demos_scripted_test SOURCES scripted_demos_test.cc DEPS apprentice_demo_tools LABELS unit TIMEOUT 180)
+apprentice_test(demos_shooting_test SOURCES shooting_test.cc DEPS apprentice_demo_tools LABELS unit TIMEOUT 180)

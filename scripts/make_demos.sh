@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Regenerates every shipped demonstration set under demos/ with the project's own tool
+# (apprentice-demos script: Ceres shooting MPC, Ceres IK insertion script, analytic classic
+# controllers), imperfect by action noise. Deterministic: same seeds, same files.
+#   scripts/make_demos.sh [BUILD_DIR] [TASK ...]     (default build dir: build; default: all)
+# Each command is also listed in demos/README.md. hopper-sparse3 needs a trained expert:
+# scripts/train_expert.sh hopper.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${1:-build}
+shift || true
+DEMOS="$BUILD/bin/apprentice-demos"
+[[ -x "$DEMOS" ]] || { echo "make_demos.sh: $DEMOS not built (cmake --build $BUILD --target apprentice-demos)" >&2; exit 2; }
+
+declare -A CMD=(
+  [inverted-double-pendulum-sparse4]="script --task inverted-double-pendulum-sparse4 --episodes 3 --noise 0.05 --seed 1"
+  [inverted-pendulum]="script --task inverted-pendulum --episodes 2 --noise 0.3 --seed 1"
+  [reacher-sparse1]="script --task reacher-sparse1 --episodes 5 --noise 0.1 --seed 1"
+  [cartpole-sparse2]="script --task cartpole-sparse2 --episodes 3 --noise 0.9 --seed 1"
+  [mountaincar-sparse1]="script --task mountaincar-sparse1 --episodes 3 --noise 1.0 --seed 1"
+  [peg-insertion]="script --task peg-insertion --episodes 5 --noise 0.1 --seed 1"
+  [clip-insertion]="script --task clip-insertion --episodes 5 --noise 0.05 --seed 1"
+)
+ORDER=(inverted-double-pendulum-sparse4 inverted-pendulum reacher-sparse1 cartpole-sparse2
+       mountaincar-sparse1 peg-insertion clip-insertion)
+TASKS=("$@")
+[[ ${#TASKS[@]} -gt 0 ]] || TASKS=("${ORDER[@]}")
+mkdir -p demos
+for task in "${TASKS[@]}"; do
+  [[ -n "${CMD[$task]:-}" ]] || { echo "make_demos.sh: no recipe for '$task'" >&2; exit 2; }
+  echo "== $task"
+  # shellcheck disable=SC2086
+  "$DEMOS" ${CMD[$task]} --out "demos/$task.h5"
+done
