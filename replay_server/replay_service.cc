@@ -126,7 +126,6 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
         config.Get<std::string>("run.dir", run_name.empty() ? "" : "runs/" + run_name);
     if (!run_dir.empty()) c.checkpoint_path = run_dir + "/checkpoints/replay.ckpt";
   }
-  c.insert_timeout = milliseconds(r.Get<int64_t>("insert_timeout_ms", 200));
   c.max_request_wait = milliseconds(r.Get<int64_t>("max_request_wait_ms", 1000));
   c.checkpoint_every_s = r.Get<double>("checkpoint.every_s", 300.0);
   for (const char* name : {"prioritized", "uniform"}) {
@@ -232,7 +231,16 @@ void ReplayService::ChunkLoop() {
     if (!reader.Wait(milliseconds(100))) continue;
     reader.TakeValid(validator, [&](const dds::TrajectoryChunk& s) {
       const ChunkView view = ViewOf(s);  // points into the loan: no copy before storage
-      for (auto& t : tables_) t->Insert(view, config_.insert_timeout);
+      for (auto& t : tables_) {
+        // Wait as long as the rate limiter holds inserts back (Stop() closes the tables, which
+        // ends the wait): blocking here fills the chunk reader, and DDS flow control then makes
+        // the actors wait. Chunks travel on their own domain (core/dds/node.h), so this stalls
+        // nothing else. Nothing is dropped.
+        InsertResult r;
+        do {
+          r = t->Insert(view, std::chrono::minutes(5));
+        } while (running_ && r.status == Status::kRejected && r.reason == RejectReason::kRateLimited);
+      }
       if (queue_) queue_->Insert(view);
     });
   }

@@ -36,7 +36,6 @@ struct ReplayServiceConfig {
   std::vector<TableOptions> tables;        // "prioritized" and/or "uniform"
   bool queue_enabled = false;
   QueueOptions queue;
-  std::chrono::milliseconds insert_timeout{200};
   std::chrono::milliseconds max_request_wait{1000};
   std::string checkpoint_path;             // "" = no checkpoints
   double checkpoint_every_s = 300.0;       // ≤ 0: only on signal/command

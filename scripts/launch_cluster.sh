@@ -211,7 +211,7 @@ while :; do
   env_steps=$(col env_steps)
   if [ "$quiet" = 0 ] && [ $SECONDS -ge $next_report ]; then
     next_report=$((SECONDS + 10))
-    printf 'apprentice: %4ds  env steps %-9s (%s/s)  updates %-8s (%s/s)  replay %-8s  eval return %s  train return %s\n' \
+    printf 'apprentice: %4ds  env steps %-9.0f (%5.0f/s)  updates %-8.0f (%4.0f/s)  replay %-8.0f  eval return %7.1f  train return %7.1f\n' \
       "$elapsed" "$env_steps" "$(col env_steps_per_s)" "$(col learner_updates)" "$(col updates_per_s)" \
       "$(col replay_size)" "$(col eval_return)" "$(col train_return)"
   fi

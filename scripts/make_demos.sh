@@ -20,9 +20,10 @@ declare -A CMD=(
   [mountaincar-sparse1]="script --task mountaincar-sparse1 --episodes 3 --noise 1.0 --seed 1"
   [peg-insertion]="script --task peg-insertion --episodes 5 --noise 0.1 --seed 1"
   [clip-insertion]="script --task clip-insertion --episodes 5 --noise 0.05 --seed 1"
+  [inverted-pendulum-sparse2]="script --task inverted-pendulum-sparse2 --episodes 2 --noise 0.3 --truncate-steps 400 --seed 1"
 )
 ORDER=(inverted-double-pendulum-sparse4 inverted-pendulum reacher-sparse1 cartpole-sparse2
-       mountaincar-sparse1 peg-insertion clip-insertion)
+       mountaincar-sparse1 peg-insertion clip-insertion inverted-pendulum-sparse2)
 TASKS=("$@")
 [[ ${#TASKS[@]} -gt 0 ]] || TASKS=("${ORDER[@]}")
 mkdir -p demos

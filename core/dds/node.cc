@@ -14,29 +14,53 @@ int64_t NowNs() {
       .count();
 }
 
-Node::Node(NodeOptions options)
-    : options_(std::move(options)),
-      incarnation_(static_cast<uint64_t>(NowNs())),
-      participant_(options_.domain_id) {
+Node::Node(NodeOptions options) : options_(std::move(options)), incarnation_(static_cast<uint64_t>(NowNs())) {
   if (options_.run_id.empty() || options_.run_id.size() > 63)
     throw Error(ErrorCode::kInvalidArgument, "run id must have 1 to 63 characters");
   if (options_.sender_id.empty() || options_.sender_id.size() > 63)
     throw Error(ErrorCode::kInvalidArgument, "sender id must have 1 to 63 characters");
-  QosPtr qos = MakePartitionQos(options_.run_id);
-  publisher_ = CheckDds(dds_create_publisher(participant_.handle(), qos.get(), nullptr),
-                        "creating publisher for run " + options_.run_id);
-  subscriber_ = CheckDds(dds_create_subscriber(participant_.handle(), qos.get(), nullptr),
-                         "creating subscriber for run " + options_.run_id);
+  if (options_.domain_id > kMaxDomainId)
+    throw Error(ErrorCode::kInvalidArgument, "domain id must be at most " + std::to_string(kMaxDomainId) +
+                                                 " (a run also uses domain id + 1)");
+  std::lock_guard lock(mutex_);
+  Join(false);
 }
 
-dds_entity_t Node::Topic(const char* name, const dds_topic_descriptor_t* descriptor) {
-  std::lock_guard lock(topics_mutex_);
-  auto it = topics_.find(name);
-  if (it != topics_.end()) return it->second;
+Node::Membership& Node::Join(bool bulk) {
+  Membership& m = bulk ? bulk_ : main_;
+  if (m.participant) return m;
+  auto participant = std::make_unique<Participant>(options_.domain_id + (bulk ? 1 : 0));
+  QosPtr qos = MakePartitionQos(options_.run_id);
+  m.publisher = CheckDds(dds_create_publisher(participant->handle(), qos.get(), nullptr),
+                         "creating publisher for run " + options_.run_id);
+  m.subscriber = CheckDds(dds_create_subscriber(participant->handle(), qos.get(), nullptr),
+                          "creating subscriber for run " + options_.run_id);
+  m.participant = std::move(participant);
+  return m;
+}
+
+dds_entity_t Node::participant(bool bulk) {
+  std::lock_guard lock(mutex_);
+  return Join(bulk).participant->handle();
+}
+dds_entity_t Node::publisher(bool bulk) {
+  std::lock_guard lock(mutex_);
+  return Join(bulk).publisher;
+}
+dds_entity_t Node::subscriber(bool bulk) {
+  std::lock_guard lock(mutex_);
+  return Join(bulk).subscriber;
+}
+
+dds_entity_t Node::Topic(const char* name, const dds_topic_descriptor_t* descriptor, bool bulk) {
+  std::lock_guard lock(mutex_);
+  Membership& m = Join(bulk);
+  auto it = m.topics.find(name);
+  if (it != m.topics.end()) return it->second;
   const dds_entity_t topic = CheckDds(
-      dds_create_topic(participant_.handle(), descriptor, name, nullptr, nullptr),
+      dds_create_topic(m.participant->handle(), descriptor, name, nullptr, nullptr),
       std::string("creating topic ") + name);
-  topics_.emplace(name, topic);
+  m.topics.emplace(name, topic);
   return topic;
 }
 

@@ -1,10 +1,18 @@
 // One process's membership of one run: a participant on the run's domain, and a publisher and
 // subscriber confined to the run's partition, so concurrent runs never see each other.
 // Topics are created once per name and shared by the node's writers and readers.
+//
+// Bulk topics (trajectory chunks, see TopicTraits::kBulk) live on a second participant on
+// domain + 1. Why: Cyclone delivers into a full KEEP_ALL reader by retrying on its receive
+// thread, which is shared by every topic of a domain. That retry is the flow control that makes
+// actors wait while the replay server's rate limiter holds inserts back; on its own domain it
+// stalls only the chunk stream, never sample requests, weights, control or stats. A run
+// therefore uses domains D and D + 1.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 
@@ -20,6 +28,8 @@ struct NodeOptions {
   std::string sender_id;  // this process's name within the run, e.g. "actor-3"
 };
 
+inline constexpr uint32_t kMaxDomainId = 231;
+
 // Invariant: every Writer/Reader made from a Node is destroyed before the Node.
 class Node {
  public:
@@ -33,20 +43,27 @@ class Node {
   // Start time of this process's node (ns), sent in every header as the incarnation.
   uint64_t incarnation() const { return incarnation_; }
 
-  dds_entity_t participant() const { return participant_.handle(); }
-  dds_entity_t publisher() const { return publisher_; }
-  dds_entity_t subscriber() const { return subscriber_; }
-  // The topic of that name and type, created on first use. Thread-safe.
-  dds_entity_t Topic(const char* name, const dds_topic_descriptor_t* descriptor);
+  // bulk: the participant (and its publisher/subscriber) of the bulk-data domain, created on
+  // first use. Thread-safe.
+  dds_entity_t participant(bool bulk = false);
+  dds_entity_t publisher(bool bulk = false);
+  dds_entity_t subscriber(bool bulk = false);
+  // The topic of that name and type on the (bulk) participant, created on first use. Thread-safe.
+  dds_entity_t Topic(const char* name, const dds_topic_descriptor_t* descriptor, bool bulk = false);
 
  private:
+  struct Membership {
+    std::unique_ptr<Participant> participant;
+    dds_entity_t publisher = 0;
+    dds_entity_t subscriber = 0;
+    std::map<std::string, dds_entity_t> topics;
+  };
+  Membership& Join(bool bulk);  // caller holds mutex_
+
   NodeOptions options_;
   uint64_t incarnation_;
-  Participant participant_;
-  dds_entity_t publisher_ = 0;
-  dds_entity_t subscriber_ = 0;
-  std::mutex topics_mutex_;
-  std::map<std::string, dds_entity_t> topics_;
+  std::mutex mutex_;
+  Membership main_, bulk_;
 };
 
 // Wall clock in nanoseconds (CLOCK_REALTIME), as put in headers.

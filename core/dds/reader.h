@@ -25,13 +25,14 @@ class Reader {
                   size_t max_take = 64)
       : topic_name_(topic_name), buffers_(max_take, nullptr), infos_(max_take) {
     QosPtr qos = MakeEndpointQos(kind, options);
-    handle_ = CheckDds(dds_create_reader(node.subscriber(),
-                                         node.Topic(topic_name, TopicTraits<T>::Descriptor()),
+    constexpr bool bulk = TopicTraits<T>::kBulk;
+    handle_ = CheckDds(dds_create_reader(node.subscriber(bulk),
+                                         node.Topic(topic_name, TopicTraits<T>::Descriptor(), bulk),
                                          qos.get(), nullptr),
                        std::string("creating reader on ") + topic_name);
-    waitset_ = CheckDds(dds_create_waitset(node.participant()), "creating waitset");
+    waitset_ = CheckDds(dds_create_waitset(node.participant(bulk)), "creating waitset");
     condition_ = CheckDds(dds_create_readcondition(handle_, DDS_ANY_STATE), "read condition");
-    guard_ = CheckDds(dds_create_guardcondition(node.participant()), "guard condition");
+    guard_ = CheckDds(dds_create_guardcondition(node.participant(bulk)), "guard condition");
     CheckDds(dds_waitset_attach(waitset_, condition_, 0), "attaching read condition");
     CheckDds(dds_waitset_attach(waitset_, guard_, 1), "attaching guard condition");
   }

@@ -33,15 +33,18 @@ using NamedValue = apprentice_msg_NamedValue;
 template <typename T>
 struct TopicTraits;
 
-#define APPRENTICE_TOPIC(Type, topic_name, topic_kind)                        \
+// kBulk: carried on the run's bulk-data domain (see core/dds/node.h).
+#define APPRENTICE_TOPIC_ON(Type, topic_name, topic_kind, bulk)             \
   template <>                                                               \
   struct TopicTraits<Type> {                                                \
     static constexpr const char* kName = topic_name;                        \
     static constexpr TopicKind kKind = topic_kind;                          \
+    static constexpr bool kBulk = bulk;                                     \
     static const dds_topic_descriptor_t* Descriptor() { return &Type##_desc; } \
   }
+#define APPRENTICE_TOPIC(Type, topic_name, topic_kind) APPRENTICE_TOPIC_ON(Type, topic_name, topic_kind, false)
 
-APPRENTICE_TOPIC(apprentice_msg_TrajectoryChunk, "apprentice_trajectory", TopicKind::kStream);
+APPRENTICE_TOPIC_ON(apprentice_msg_TrajectoryChunk, "apprentice_trajectory", TopicKind::kStream, true);
 APPRENTICE_TOPIC(apprentice_msg_EpisodeResult, "apprentice_episodes", TopicKind::kControl);
 APPRENTICE_TOPIC(apprentice_msg_PolicyWeights, "apprentice_policy_weights", TopicKind::kLatest);
 APPRENTICE_TOPIC(apprentice_msg_DiscriminatorWeights, "apprentice_discriminator_weights",
@@ -58,5 +61,6 @@ APPRENTICE_TOPIC(apprentice_msg_DiscriminatorStats, "apprentice_discriminator_st
                  TopicKind::kStats);
 
 #undef APPRENTICE_TOPIC
+#undef APPRENTICE_TOPIC_ON
 
 }  // namespace apprentice::dds

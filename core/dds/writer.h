@@ -28,8 +28,9 @@ class Writer {
                   TopicKind kind = TopicTraits<T>::kKind, const QosOptions& options = {})
       : node_(&node), topic_name_(topic_name) {
     QosPtr qos = MakeEndpointQos(kind, options);
-    handle_ = CheckDds(dds_create_writer(node.publisher(),
-                                         node.Topic(topic_name, TopicTraits<T>::Descriptor()),
+    constexpr bool bulk = TopicTraits<T>::kBulk;
+    handle_ = CheckDds(dds_create_writer(node.publisher(bulk),
+                                         node.Topic(topic_name, TopicTraits<T>::Descriptor(), bulk),
                                          qos.get(), nullptr),
                        std::string("creating writer on ") + topic_name);
   }

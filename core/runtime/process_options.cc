@@ -37,8 +37,8 @@ std::string RunName(const Config& config) {
 
 uint32_t DomainId(const Config& config) {
   const int domain = config.Get<int>("dds.domain", 0);
-  if (domain < 0 || domain > 232)
-    throw Error(ErrorCode::kConfig, config.source() + ": field 'dds.domain': must be in [0, 232]");
+  if (domain < 0 || domain > 231)
+    throw Error(ErrorCode::kConfig, config.source() + ": field 'dds.domain': must be in [0, 231] (a run also uses domain + 1)");
   return static_cast<uint32_t>(domain);
 }
 
