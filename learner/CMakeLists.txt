@@ -1,5 +1,7 @@
 # The learner: common infrastructure (sampling with prefetch, weights and stats publication,
-# checkpoint files), the off-policy actor–critic family in ddpgfd/, and the thin process main.
+# checkpoint files), the off-policy actor–critic family in ddpgfd/, the on-policy family in
+# pofd/, and the thin process main.
+add_subdirectory(pofd)
 apprentice_library(apprentice_learner
   SOURCES
     checkpoint_file.cc
@@ -11,5 +13,6 @@ apprentice_library(apprentice_learner
     ddpgfd/agent.cc
     ddpgfd/ddpgfd_learner.cc
     learner.cc
-  DEPS apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds Threads::Threads)
+  DEPS apprentice_learner_pofd apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
+       Threads::Threads)
 apprentice_executable(apprentice-learner SOURCES main.cc DEPS apprentice_learner CLI11::CLI11)

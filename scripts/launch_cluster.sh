@@ -94,6 +94,7 @@ else
 fi
 mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
 algorithm=$(yaml_get "$config" algorithm ddpgfd)
+for o in "${overrides[@]}"; do [[ "$o" == algorithm=* ]] && algorithm=${o#algorithm=}; done
 [ -n "$steps" ] || steps=$(get "$config" budget env_steps 0)
 [ -n "$seconds" ] || seconds=$(get "$config" budget wall_s 0)
 common=(--config "$config" --set "run.name=$name" --set "run.dir=$run_dir")
