@@ -140,6 +140,8 @@ stop_all() {
 }
 interrupted=0
 trap 'interrupted=1' INT TERM
+# Whatever happens to this script, none of its processes outlive it.
+trap 'for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done' EXIT
 
 echo "apprentice: run '$name' ($algorithm) in $run_dir, $((actors_per_core * cores)) actors on $cores cores"
 start replay replay-server "$run_dir/logs/replay.log" "$BIN/apprentice-replay-server" "${common[@]}" --id replay "${resume_flag[@]}"
