@@ -85,8 +85,11 @@ class Learner {
     if (follower_ && settings_.wait_for_discriminator_s > 0) {
       spdlog::info("waiting up to {:.0f} s for discriminator weights",
                    settings_.wait_for_discriminator_s);
-      if (!follower_->WaitForFirst(std::chrono::milliseconds(
-              static_cast<int64_t>(settings_.wait_for_discriminator_s * 1000))))
+      const auto until =
+          Clock::now() + std::chrono::duration<double>(settings_.wait_for_discriminator_s);
+      while (!follower_->has_weights() && Clock::now() < until && !TerminationRequested())
+        follower_->WaitForFirst(std::chrono::milliseconds(500));
+      if (!follower_->has_weights())
         spdlog::warn("no discriminator weights yet: training without shaping until they arrive");
     }
     start_ = last_checkpoint_ = Clock::now();
