@@ -3,12 +3,14 @@
 # In process (build/tests/.. pofd_bench, no DDS): for each task a PPO demonstrator is trained on
 # the dense task and ONE greedy episode of it is recorded (an imperfect demonstration); then
 # pofd-ppo, pofd-trpo, ppo and gail train on the sparse task from that same file, with the same
-# seed, batch and budget. Curves: $OUT/<task>.csv and .png. The figures are compared with POfD's
-# table (../shared/FACTS.md); note the budgets here are far below the paper's.
+# seed, batch and budget. final = mean greedy dense return (5 episodes each) of the last 5
+# evaluations. Curves: $OUT/<task>.csv and .png. The figures are compared with POfD's table
+# (../shared/FACTS.md); the budgets here are far below the paper's, and one seed only.
+# Runtime on this 2-core host: about 16 min at the defaults (500k steps per method).
 # Usage: bench.sh pofd [STEPS] [EXPERT_STEPS] [OUT]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-steps=${1:-300000}
+steps=${1:-500000}
 expert_steps=${2:-300000}
 out=${3:-runs/bench-pofd}
 build=${APPRENTICE_BUILD_DIR:-build}  # bench.sh builds in build/; override to iterate elsewhere

@@ -4,7 +4,7 @@
 // 1. The demonstration: PPO trained on the DENSE task for --expert-steps, one greedy episode
 //    recorded (an imperfect expert, as in POfD's table), unless --demos FILE is given.
 // 2. Each method on the sparse task for --steps env steps; every --eval-every iterations the
-//    greedy policy's dense return (mean of 3 episodes) goes to DIR/<task>.csv.
+//    greedy policy's dense return (mean of 5 episodes) goes to DIR/<task>.csv.
 // 3. DIR/<task>.png: the curves. Last stdout line:
 //    BENCH task=<task> demo=<return> pofd-ppo=<final> pofd-trpo=<final> ppo=<final> gail=<final>
 //    steps=<n> (final = mean of the last three evaluations).
@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
       for (uint64_t it = 1; runner.env_steps() < steps; ++it) {
         const IterationLog log = runner.Iterate();
         if (it % eval_every == 0 || runner.env_steps() >= steps) {
-          const double eval = runner.Evaluate(3, 4242 + it);
+          const double eval = runner.Evaluate(5, 4242 + it);
           const double wall =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           csv << task << "," << method << "," << it << "," << log.env_steps << "," << eval << ","
@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
         }
       }
       double final_sum = 0;
-      const size_t k = std::min<size_t>(3, evals.size());
+      const size_t k = std::min<size_t>(5, evals.size());
       for (size_t i = evals.size() - k; i < evals.size(); ++i) final_sum += evals[i];
       finals[method] = k ? final_sum / static_cast<double>(k) : 0.0;
       panel.series.push_back(series);
