@@ -82,7 +82,7 @@ if [ -n "$resume" ]; then
   [ -f "$resume/config.yaml" ] || { echo "launch_cluster.sh: $resume/config.yaml not found: nothing to resume" >&2; exit 2; }
   run_dir=$resume
   config=$resume/config.yaml
-  name=$(get "$config" run name "")
+  name=$(cat "$resume/run_name" 2>/dev/null || get "$config" run name "")
 else
   [ -f "$config" ] || { echo "launch_cluster.sh: config file '$config' not found" >&2; exit 2; }
   [ -n "$name" ] || name=$(get "$config" run name "")
@@ -90,6 +90,7 @@ else
   run_dir=runs/$name
   mkdir -p "$run_dir"
   cp "$config" "$run_dir/config.yaml"
+  echo "$name" >"$run_dir/run_name"  # --name may differ from run.name: --resume keeps it
   config=$run_dir/config.yaml
 fi
 mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
