@@ -11,8 +11,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-# Binaries must run on every x86-64 host of a cluster: no -march=native unless asked for.
-option(APPRENTICE_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+# Binaries must run on every x86-64 host of a cluster: the default targets plain x86-64. Set
+# APPRENTICE_MARCH (e.g. x86-64-v3 for a homogeneous cluster, or "native") to tune for more.
+set(APPRENTICE_MARCH "" CACHE STRING "CPU to optimise for (-march=...); empty: the compiler's default")
 option(APPRENTICE_BUILD_TESTS "Build the tests" ON)
 option(APPRENTICE_BUILD_BENCHMARKS "Build the benchmarks" ON)
 

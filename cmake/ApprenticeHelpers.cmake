@@ -2,8 +2,8 @@
 add_library(apprentice_flags INTERFACE)
 target_compile_options(apprentice_flags INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wno-missing-field-initializers>)
-if(APPRENTICE_NATIVE)
-  target_compile_options(apprentice_flags INTERFACE -march=native)
+if(APPRENTICE_MARCH)
+  target_compile_options(apprentice_flags INTERFACE -march=${APPRENTICE_MARCH})
 endif()
 
 # apprentice_library(NAME SOURCES ... DEPS ...): a library of the project with its flags.

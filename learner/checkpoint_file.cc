@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "core/common/checksummed_file.h"
 #include "core/common/error.h"
 #include "core/runtime/process_options.h"
 
@@ -36,21 +37,7 @@ void Append(std::vector<char>& out, const T& value) {
   out.insert(out.end(), p, p + sizeof(T));
 }
 
-[[noreturn]] void IoFail(const std::string& path, const std::string& what) {
-  throw Error(ErrorCode::kIo, path + ": learner checkpoint: " + what + " (" + std::strerror(errno) + ")");
-}
 
-void WriteAll(int fd, const char* data, size_t size, const std::string& path) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      IoFail(path, "write failed");
-    }
-    data += n;
-    size -= static_cast<size_t>(n);
-  }
-}
 
 }  // namespace
 
@@ -110,30 +97,9 @@ void CheckpointWriter::WriteTo(const std::string& path) const {
   Append(head, static_cast<uint64_t>(payload_.size()));
   const uint64_t checksum = Checksum(payload_.data(), payload_.size());
 
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) IoFail(tmp, "cannot create");
-  try {
-    WriteAll(fd, head.data(), head.size(), tmp);
-    WriteAll(fd, payload_.data(), payload_.size(), tmp);
-    WriteAll(fd, reinterpret_cast<const char*>(&checksum), sizeof checksum, tmp);
-    if (::fsync(fd) != 0) IoFail(tmp, "fsync failed");
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  if (::close(fd) != 0) IoFail(tmp, "close failed");
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    ::unlink(tmp.c_str());
-    IoFail(path, "cannot rename " + tmp);
-  }
-  const std::filesystem::path dir = parent.empty() ? std::filesystem::path(".") : parent;
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  WriteFileAtomically(path, {std::string_view(head.data(), head.size()),
+                             std::string_view(payload_.data(), payload_.size()),
+                             std::string_view(reinterpret_cast<const char*>(&checksum), sizeof checksum)});
 }
 
 CheckpointReader CheckpointReader::ReadFrom(const std::string& path) {

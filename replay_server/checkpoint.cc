@@ -9,6 +9,7 @@
 #include <fstream>
 #include <type_traits>
 
+#include "core/common/checksummed_file.h"
 #include "core/common/error.h"
 
 namespace apprentice::replay {
@@ -188,21 +189,7 @@ TableState GetTable(ByteReader& r) {
   return t;
 }
 
-[[noreturn]] void IoFail(const std::string& path, const std::string& what) {
-  throw Error(ErrorCode::kIo, path + ": " + what + ": " + std::strerror(errno));
-}
 
-void WriteAll(int fd, const char* data, size_t size, const std::string& path) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      IoFail(path, "write failed");
-    }
-    data += n;
-    size -= static_cast<size_t>(n);
-  }
-}
 
 }  // namespace
 
@@ -226,33 +213,9 @@ void WriteCheckpoint(const std::string& path, const std::vector<TableState>& tab
   head.Put<uint64_t>(body.size());
   const uint64_t checksum = Fnv1a64Update(kFnvOffset, body.data(), body.size());
 
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) IoFail(tmp, "cannot create");
-  try {
-    WriteAll(fd, head.bytes().data(), head.bytes().size(), tmp);
-    WriteAll(fd, body.data(), body.size(), tmp);
-    WriteAll(fd, reinterpret_cast<const char*>(&checksum), sizeof(checksum), tmp);
-    if (::fsync(fd) != 0) IoFail(tmp, "fsync failed");
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  if (::close(fd) != 0) IoFail(tmp, "close failed");
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    ::unlink(tmp.c_str());
-    IoFail(path, "cannot rename " + tmp);
-  }
-  // Make the rename itself durable.
-  // (Not `dir = "."` on a std::string: GCC 12 warns falsely about that assignment.)
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  const std::filesystem::path dir = parent.empty() ? std::filesystem::path(".") : parent;
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  WriteFileAtomically(path, {std::string_view(head.bytes().data(), head.bytes().size()),
+                             std::string_view(body.data(), body.size()),
+                             std::string_view(reinterpret_cast<const char*>(&checksum), sizeof checksum)});
 }
 
 std::vector<TableState> ReadCheckpoint(const std::string& path) {

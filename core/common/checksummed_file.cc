@@ -33,40 +33,51 @@ void WriteAll(int fd, const char* data, size_t size, const std::string& path) {
 
 }  // namespace
 
-void WriteChecksummedFile(const std::string& path, std::string_view magic, uint32_t version,
-                          std::string_view payload) {
-  if (magic.size() != 8) throw Error(ErrorCode::kInvalidArgument, "file magic must have 8 characters");
+void WriteFileAtomically(const std::string& path, std::initializer_list<std::string_view> parts) {
   const std::filesystem::path target(path);
-  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
+  if (target.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(target.parent_path(), ec);
+    if (ec) throw Error(ErrorCode::kIo, path + ": cannot create its directory: " + ec.message());
+  }
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) IoFail(tmp, "cannot create");
-  std::string header(magic);
-  header.append(reinterpret_cast<const char*>(&version), sizeof version);
-  const uint64_t size = payload.size();
-  header.append(reinterpret_cast<const char*>(&size), sizeof size);
-  const uint64_t checksum = Fnv1a64(payload);
   try {
-    WriteAll(fd, header.data(), header.size(), tmp);
-    WriteAll(fd, payload.data(), payload.size(), tmp);
-    WriteAll(fd, reinterpret_cast<const char*>(&checksum), sizeof checksum, tmp);
+    for (std::string_view part : parts) WriteAll(fd, part.data(), part.size(), tmp);
     if (::fsync(fd) != 0) IoFail(tmp, "fsync failed");
   } catch (...) {
     ::close(fd);
     ::unlink(tmp.c_str());
     throw;
   }
-  ::close(fd);
+  if (::close(fd) != 0) {
+    ::unlink(tmp.c_str());
+    IoFail(tmp, "close failed");
+  }
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     ::unlink(tmp.c_str());
     IoFail(path, "rename failed");
   }
-  const std::string dir = target.has_parent_path() ? target.parent_path().string() : ".";
+  // Make the rename itself durable.
+  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     ::fsync(dfd);
     ::close(dfd);
   }
+}
+
+void WriteChecksummedFile(const std::string& path, std::string_view magic, uint32_t version,
+                          std::string_view payload) {
+  if (magic.size() != 8) throw Error(ErrorCode::kInvalidArgument, "file magic must have 8 characters");
+  std::string header(magic);
+  header.append(reinterpret_cast<const char*>(&version), sizeof version);
+  const uint64_t size = payload.size();
+  header.append(reinterpret_cast<const char*>(&size), sizeof size);
+  const uint64_t checksum = Fnv1a64(payload);
+  WriteFileAtomically(path, {header, payload,
+                             std::string_view(reinterpret_cast<const char*>(&checksum), sizeof checksum)});
 }
 
 std::string ReadChecksummedFile(const std::string& path, std::string_view magic, uint32_t version) {

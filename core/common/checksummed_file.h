@@ -6,10 +6,17 @@
 
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 
 namespace apprentice {
+
+// Writes the concatenation of parts to path atomically: "<path>.tmp.<pid>" is written, fsync'ed
+// and renamed over path, then the directory is fsync'ed; the parent directory is created when
+// missing. Every on-disk format of the project (checkpoints, snapshots) writes through this.
+// Throws Error(kIo) naming the file.
+void WriteFileAtomically(const std::string& path, std::initializer_list<std::string_view> parts);
 
 // Throws Error(kIo) when the file cannot be written. magic must have 8 characters.
 void WriteChecksummedFile(const std::string& path, std::string_view magic, uint32_t version,
