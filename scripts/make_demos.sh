@@ -3,8 +3,9 @@
 # (apprentice-demos script: Ceres shooting MPC, Ceres IK insertion script, analytic classic
 # controllers), imperfect by action noise. Deterministic: same seeds, same files.
 #   scripts/make_demos.sh [BUILD_DIR] [TASK ...]     (default build dir: build; default: all)
-# Each command is also listed in demos/README.md. hopper-sparse3 needs a trained expert:
-# scripts/train_expert.sh hopper.
+# Each command is also listed in demos/README.md. hopper-sparse3 is recorded from the shipped
+# dense-Hopper expert demos/experts/hopper-ppo.snap (trained by scripts/train_expert.sh hopper;
+# training a new one gives a different expert, recording from this one gives the same file).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
@@ -21,9 +22,10 @@ declare -A CMD=(
   [peg-insertion]="script --task peg-insertion --episodes 5 --noise 0.1 --seed 1"
   [clip-insertion]="script --task clip-insertion --episodes 5 --noise 0.05 --seed 1"
   [inverted-pendulum-sparse2]="script --task inverted-pendulum-sparse2 --episodes 2 --noise 0.3 --truncate-steps 400 --seed 1"
+  [hopper-sparse3]="record --config configs/hopper-ppo.yaml --task hopper-sparse3 --policy demos/experts/hopper-ppo.snap --episodes 3 --action-noise 0.1 --seed 1"
 )
 ORDER=(inverted-double-pendulum-sparse4 inverted-pendulum reacher-sparse1 cartpole-sparse2
-       mountaincar-sparse1 peg-insertion clip-insertion inverted-pendulum-sparse2)
+       mountaincar-sparse1 peg-insertion clip-insertion inverted-pendulum-sparse2 hopper-sparse3)
 TASKS=("$@")
 [[ ${#TASKS[@]} -gt 0 ]] || TASKS=("${ORDER[@]}")
 mkdir -p demos

@@ -3,3 +3,5 @@ apprentice_test(demos_hdf5_test SOURCES hdf5_test.cc DEPS apprentice_demos LABEL
 apprentice_test(demos_tools_test SOURCES demo_tools_test.cc DEPS apprentice_demo_tools LABELS unit)
 apprentice_test(demos_scripted_test SOURCES scripted_demos_test.cc DEPS apprentice_demo_tools LABELS unit TIMEOUT 180)
 apprentice_test(demos_shooting_test SOURCES shooting_test.cc DEPS apprentice_demo_tools LABELS unit TIMEOUT 180)
+add_test(NAME demos_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demos_cli_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(demos_cli_test PROPERTIES TIMEOUT 120 LABELS integration)
