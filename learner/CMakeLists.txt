@@ -11,8 +11,9 @@ apprentice_library(apprentice_learner
     ddpgfd/settings.cc
     ddpgfd/targets.cc
     ddpgfd/agent.cc
+    ddpgfd/sequence_shaping.cc
     ddpgfd/ddpgfd_learner.cc
     learner.cc
-  DEPS apprentice_learner_pofd apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
+  DEPS apprentice_learner_pofd apprentice_shaping apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
        Threads::Threads)
 apprentice_executable(apprentice-learner SOURCES main.cc DEPS apprentice_learner CLI11::CLI11)

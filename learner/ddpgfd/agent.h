@@ -59,7 +59,8 @@ struct UpdateReport {
 
 class DdpgfdAgent {
  public:
-  // Rewrites the rewards of a batch (B × (L−1), row-major) before targets: POfD shaping.
+  // Rewrites the rewards of a batch (B × (L−1), row-major; a copy of batch.rewards) before the
+  // targets of every update, pretraining included: POfD shaping (sequence_shaping.h).
   using RewardRewriter = std::function<void(const replay::SampleBatch&, std::vector<float>& rewards)>;
 
   DdpgfdAgent(const DdpgfdSettings& settings, const policy::PolicyConfig& policy_config, uint64_t seed);
@@ -68,6 +69,11 @@ class DdpgfdAgent {
   // Priorities of the last Update, one per sequence (for PriorityUpdate).
   const std::vector<float>& priorities() const { return priorities_; }
   void set_reward_rewriter(RewardRewriter rewriter) { rewriter_ = std::move(rewriter); }
+  // Of the last Update: the rewards its targets used (after the rewriter) and the targets
+  // y1 (1 × B) and yn (1 × B; stale unless the n-step loss was on). For tests and diagnostics.
+  const std::vector<float>& target_rewards() const { return rewards_; }
+  const nets::RowVector& targets_1() const { return y1_; }
+  const nets::RowVector& targets_n() const { return yn_; }
 
   nets::DeterministicPolicy& policy() { return policy_; }
   nets::DeterministicPolicy& target_policy() { return target_policy_; }

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -16,8 +17,11 @@
 #include "core/runtime/control_listener.h"
 #include "core/runtime/rate_meter.h"
 #include "core/runtime/run_config_channel.h"
+#include "core/shaping/discriminator_follower.h"
+#include "core/shaping/discriminator_model.h"
 #include "learner/checkpoint_file.h"
 #include "learner/ddpgfd/agent.h"
+#include "learner/ddpgfd/sequence_shaping.h"
 #include "learner/ddpgfd/settings.h"
 #include "learner/learner_stats.h"
 #include "learner/sample_client.h"
@@ -50,10 +54,7 @@ class DdpgfdLearner {
         control_(node, "learner"),
         priority_writer_(node),
         stats_ticker_(std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))) {
-    if (settings_.shaping_lambda1 > 0)
-      throw Error(ErrorCode::kConfig,
-                  config.source() + ": field 'learner.shaping.lambda1': POfD reward shaping needs "
-                                    "core/shaping/reward_shaping.h, which this build does not have yet");
+    if (settings_.shaping.uses_discriminator()) StartShaping(config);
     if (options.resume) Resume();
     const double spi = config.Get<double>("replay.tables." + settings_.table + ".samples_per_insert", 0.0);
     if (spi > 0) {
@@ -181,7 +182,52 @@ class DdpgfdLearner {
         std::chrono::duration<double>(Clock::now() - last_checkpoint_).count() >= settings_.checkpoint_every_s)
       checkpoint = true;
     if (checkpoint && !stop_) WriteCheckpoint();  // on stop the exit path writes it
+    if (follower_) PollDiscriminator();
     if (stats_ticker_.Due()) PublishStats(client, false);
+  }
+
+  // POfD shaping: follow the discriminator weights topic; every batch's rewards are rewritten
+  // with the newest weights (polled before each update) before the agent computes its targets.
+  void StartShaping(const Config& config) {
+    d_model_ = std::make_unique<shaping::DiscriminatorModel>(shaping::ReadDiscriminatorSpec(config, spec_), spec_,
+                                                             settings_.seed);
+    follower_ = std::make_unique<shaping::DiscriminatorFollower>(
+        node_, *d_model_, shaping::FollowerOptions{settings_.discriminator_stale_s});
+    shaper_ = std::make_unique<SequenceShaper>(*d_model_);
+    agent_.set_reward_rewriter(
+        [this](const replay::SampleBatch& batch, std::vector<float>& rewards) { RewriteRewards(batch, rewards); });
+    const shaping::ShapingSettings& sh = settings_.shaping;
+    spdlog::info("POfD shaping: r' = {}·r + λ1·(−log D_w), λ1 {} ({} to {} over {} env steps); discriminator "
+                 "weights from the topic, unshaped rewards until the first arrive",
+                 sh.env_weight, sh.lambda1.initial, shaping::ScheduleKindName(sh.lambda1.kind), sh.lambda1.final_value,
+                 sh.lambda1.steps);
+  }
+
+  void RewriteRewards(const replay::SampleBatch& batch, std::vector<float>& rewards) {
+    const shaping::ShapingTerms terms = settings_.shaping.At(progress_.env_steps());
+    lambda1_ = terms.lambda1;
+    if (follower_->has_weights()) {
+      const SequenceShapingReport& rep = shaper_->Shape(batch, terms, rewards);
+      mean_bonus_.Add(rep.mean_bonus);
+      mean_term_.Add(rep.mean_term);
+      discriminator_version_ = follower_->version();
+      ++shaped_updates_;
+      shaped_ = true;
+    } else {
+      WeightEnvRewards(batch, terms.env_weight, rewards);
+      ++unshaped_updates_;
+      shaped_ = false;
+    }
+  }
+
+  void PollDiscriminator() {
+    if (follower_->Poll() && follower_->loads() == 1)
+      spdlog::info("discriminator weights {}: shaping on (after {} unshaped updates)", follower_->Describe(),
+                   unshaped_updates_);
+    const bool stale = follower_->stale();
+    if (stale && !warned_stale_) spdlog::warn("{}: training goes on with these weights", follower_->Describe());
+    if (!stale && warned_stale_) spdlog::info("{}: discriminator back", follower_->Describe());
+    warned_stale_ = stale;
   }
 
   void Record(const UpdateReport& r) {
@@ -230,6 +276,7 @@ class DdpgfdLearner {
     f.updates_per_s = update_rate_.Rate(agent_.updates());
     f.env_steps = progress_.env_steps();
     f.policy_version = counters_.policy_version;
+    f.discriminator_version = discriminator_version_;
     f.critic_loss = critic_loss_.Take();
     f.actor_loss = actor_loss_.Take();
     f.mean_q = mean_q_.Take();
@@ -259,8 +306,32 @@ class DdpgfdLearner {
         {"replay_size", static_cast<double>(progress_.replay_size())},
         {"paused", paused_ ? 1.0 : 0.0},
     };
+    if (follower_) {
+      // discriminator_version (the field) is the version the last shaped batch used; the newest
+      // loaded one is polled before every update, so they differ only between a load and the next
+      // update. discriminator_age_s is the staleness; discriminator_stale = 1 is the warning.
+      f.extra.insert(f.extra.end(), {
+          {"shaping_active", shaped_ ? 1.0 : 0.0},
+          {"lambda1", lambda1_},
+          {"mean_bonus", mean_bonus_last_ = mean_bonus_.Take()},
+          {"mean_shaping_term", mean_term_.Take()},
+          {"shaped_updates", static_cast<double>(shaped_updates_)},
+          {"unshaped_updates", static_cast<double>(unshaped_updates_)},
+          {"discriminator_newest_version", static_cast<double>(follower_->version())},
+          {"discriminator_age_s", follower_->age_s()},
+          {"discriminator_stale", follower_->stale() ? 1.0 : 0.0},
+          {"discriminator_alive", follower_->alive() ? 1.0 : 0.0},
+          {"discriminator_loads", static_cast<double>(follower_->loads())},
+          {"discriminator_rejected", static_cast<double>(follower_->rejected())},
+      });
+    }
     stats_.Publish(f);
-    if (final || ++stats_count_ % 10 == 0)
+    const bool log_now = final || ++stats_count_ % 10 == 0;
+    if (log_now && follower_)
+      spdlog::info("shaping {} with discriminator v{} (newest {}), λ1 {:.3g}, mean −log D {:.3g}, {} shaped / {} "
+                   "unshaped updates", shaped_ ? "on" : "off (no weights yet)", discriminator_version_,
+                   follower_->Describe(), lambda1_, mean_bonus_last_, shaped_updates_, unshaped_updates_);
+    if (log_now)
       spdlog::info("updates {} ({:.0f}/s) env steps {} v{} critic {:.4g} actor {:.4g} Q {:.3g} |td| {:.3g} wait {:.0f}% "
                    "[requests {} ok {} not ready {} lost {} ignored {} rejected {} seen {} in flight {} servers {}]",
                    f.updates, f.updates_per_s, f.env_steps, f.policy_version, f.critic_loss, f.actor_loss, f.mean_q,
@@ -320,6 +391,14 @@ class DdpgfdLearner {
   runtime::RateMeter update_rate_;
   Counters counters_;
   std::vector<float> priorities_;
+  // POfD shaping (null unless learner.shaping asks for a discriminator).
+  std::unique_ptr<shaping::DiscriminatorModel> d_model_;
+  std::unique_ptr<shaping::DiscriminatorFollower> follower_;
+  std::unique_ptr<SequenceShaper> shaper_;
+  WindowMean mean_bonus_, mean_term_;
+  double lambda1_ = 0, mean_bonus_last_ = 0;
+  uint64_t discriminator_version_ = 0, shaped_updates_ = 0, unshaped_updates_ = 0;
+  bool shaped_ = false, warned_stale_ = false;
   WindowMean critic_loss_, critic_loss_1_, critic_loss_n_, actor_loss_, bc_loss_, q_filter_, mean_q_, td_, priority_,
       demo_fraction_, critic_grad_, actor_grad_;
   Clock::time_point start_, last_checkpoint_, last_stats_time_ = Clock::now();

@@ -89,7 +89,8 @@ DdpgfdSettings ReadDdpgfdSettings(const Config& config) {
   s.checkpoint_path = l.Get<std::string>("checkpoint.path", DefaultCheckpointPath(config, "learner"));
   s.checkpoint_every_s = l.Get<double>("checkpoint.every_s", s.checkpoint_every_s);
   s.seed = l.Get<uint64_t>("seed", config.Get<uint64_t>("run.seed", 1));
-  s.shaping_lambda1 = l.Get<float>("shaping.lambda1", s.shaping_lambda1);
+  s.shaping = shaping::ReadShapingSettingsFor(config);  // throws kConfig naming learner.shaping.*
+  s.discriminator_stale_s = l.Get<double>("discriminator_stale_s", s.discriminator_stale_s);
 
   if (s.batch_size == 0 || s.batch_size > 16384) Bad(l, "batch_size", "must be in [1, 16384]");
   if (s.n_step == 0 || s.n_step > 1000) Bad(l, "n_step", "must be in [1, 1000]");
@@ -112,7 +113,7 @@ DdpgfdSettings ReadDdpgfdSettings(const Config& config) {
   if (!(s.stats_period_s > 0)) Bad(l, "stats_period_s", "must be > 0");
   if (s.prefetch < 1 || s.prefetch > 8) Bad(l, "prefetch", "must be in [1, 8]");
   if (s.request_timeout_ms == 0) Bad(l, "request_timeout_ms", "must be > 0");
-  if (s.shaping_lambda1 < 0) Bad(l, "shaping.lambda1", "must be >= 0");
+  if (!(s.discriminator_stale_s > 0)) Bad(l, "discriminator_stale_s", "must be > 0");
   return s;
 }
 

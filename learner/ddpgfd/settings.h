@@ -9,6 +9,7 @@
 
 #include "core/common/config.h"
 #include "core/nets/activations.h"
+#include "core/shaping/reward_shaping.h"
 
 namespace apprentice::learner::ddpgfd {
 
@@ -53,7 +54,10 @@ struct DdpgfdSettings {
   std::string checkpoint_path;        // default <run.dir>/checkpoints/learner.ckpt
   double checkpoint_every_s = 300.0;  // ≤ 0: only on signal, command and exit
   uint64_t seed = 1;
-  float shaping_lambda1 = 0.0f;       // POfD shaping r' = r − λ1 log D (needs core/shaping)
+  // POfD shaping r' = w_env·r − λ1·log D_w(s, a) of every sampled step (learner.shaping.*, λ1 over
+  // env steps; core/shaping). Off (λ1 = 0) by default for the whole family.
+  shaping::ShapingSettings shaping;
+  double discriminator_stale_s = 30.0;  // no new discriminator weights for this long: stale
 };
 
 // Reads `learner.*` with the defaults of config's `algorithm` (ddpgfd | ddpg | td3).
