@@ -28,6 +28,13 @@ struct QosOptions {
   int stream_max_samples = 512;
   // kStream/kControl: how long a write may block on flow control before it reports a timeout.
   std::chrono::milliseconds max_blocking{1000};
+  // Writers only, off by default: Cyclone's write batching (what ddsperf uses). Consecutive
+  // writes are packed into full packets instead of one packet (one sendmsg) per write; data goes
+  // out when a packet is full, when the writer blocks on flow control, and at Writer::Flush().
+  // It trades latency for throughput: a writer with it on must Flush() after each group of
+  // writes (e.g. an actor's K chunks of one step), or the tail waits for the next write or for a
+  // heartbeat-triggered retransmission. Every other writer keeps sending on each write.
+  bool write_batching = false;
 };
 
 struct QosDeleter {

@@ -1,9 +1,30 @@
-// Typed DDS reader: waits on a waitset with a timeout, takes samples as loans (no copy), and
-// returns the loans even when the callback throws. Close() wakes a waiting thread.
+// Typed DDS reader: waits on a waitset with a timeout, takes samples into buffers it keeps and
+// reuses, and delivers them to a callback. Close() wakes a waiting thread.
+//
+// Why not loans: in Cyclone 0.10 returning a loan frees every taken sample's sequences and zeroes
+// the whole loan (max_take samples), and the next take allocates the sequences again. Taken one
+// or two at a time (as a consumer that keeps up does), that was the subscriber's largest cost
+// (memset alone ~13% of its CPU at 4 KiB chunks). Taking into the reader's own samples, as
+// ddsperf does, lets Cyclone deserialise straight into sequence buffers it already allocated
+// (it grows them when a sample needs more). Each slot keeps its largest buffers until the
+// reader goes: at most max_take times the largest sample seen.
+//
+// Two ways to receive, one at a time per reader:
+//  - Wait() + Take()/TakeValid() on the caller's thread. Each wake-up of that thread is a
+//    hand-off from Cyclone's receive thread (futex wake, context switch); when the consumer keeps
+//    up, that happens for nearly every sample, which costs more CPU than the sample itself
+//    (measured: ddsperf's own "sub waitset" mode runs at about half its default rate).
+//  - Listen()/ListenValid(): on_sample runs on Cyclone's receive thread as data arrives (a
+//    DATA_AVAILABLE listener that takes everything available in batches of max_take, as
+//    ddsperf's default "sub listener" mode does): no hand-off, for high-rate streams.
 #pragma once
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -16,6 +37,36 @@
 
 namespace apprentice::dds {
 
+namespace detail {
+// max_take samples of one type, zeroed once, freed (contents included) with the reader.
+class SampleSlots {
+ public:
+  SampleSlots(const dds_topic_descriptor_t* descriptor, size_t size, size_t n)
+      : descriptor_(descriptor), size_(size), samples_(n, nullptr), infos_(n) {}
+  ~SampleSlots() {
+    for (void* p : samples_)
+      if (p != nullptr) dds_sample_free(p, descriptor_, DDS_FREE_ALL);
+  }
+  SampleSlots(const SampleSlots&) = delete;
+  SampleSlots& operator=(const SampleSlots&) = delete;
+
+  void** samples() {
+    if (!samples_.empty() && samples_[0] == nullptr)
+      for (void*& p : samples_) p = dds_alloc(size_);  // zeroed: empty sequences
+    return samples_.data();
+  }
+  dds_sample_info_t* infos() { return infos_.data(); }
+  uint32_t size() const { return static_cast<uint32_t>(samples_.size()); }
+  const void* sample(size_t i) const { return samples_[i]; }
+
+ private:
+  const dds_topic_descriptor_t* descriptor_;
+  size_t size_;
+  std::vector<void*> samples_;
+  std::vector<dds_sample_info_t> infos_;
+};
+}  // namespace detail
+
 // Take() and Wait() are for one thread at a time; Close() may be called from any thread.
 template <typename T>
 class Reader {
@@ -23,7 +74,9 @@ class Reader {
   explicit Reader(Node& node, const char* topic_name = TopicTraits<T>::kName,
                   TopicKind kind = TopicTraits<T>::kKind, const QosOptions& options = {},
                   size_t max_take = 64)
-      : topic_name_(topic_name), buffers_(max_take, nullptr), infos_(max_take) {
+      : topic_name_(topic_name),
+        slots_(TopicTraits<T>::Descriptor(), sizeof(T), max_take),
+        listen_slots_(TopicTraits<T>::Descriptor(), sizeof(T), max_take) {
     QosPtr qos = MakeEndpointQos(kind, options);
     constexpr bool bulk = TopicTraits<T>::kBulk;
     handle_ = CheckDds(dds_create_reader(node.subscriber(bulk),
@@ -37,6 +90,7 @@ class Reader {
     CheckDds(dds_waitset_attach(waitset_, guard_, 1), "attaching guard condition");
   }
   ~Reader() {
+    StopListening();
     // The waitset and guard belong to the participant; delete them with the reader.
     if (waitset_ > 0) dds_delete(waitset_);
     if (guard_ > 0) dds_delete(guard_);
@@ -64,25 +118,17 @@ class Reader {
   bool closed() const { return closed_; }
 
   // Takes up to max_take samples and calls on_sample(const T&) for each one with data. The
-  // reference is to loaned memory: copy what must outlive the call. Returns the count.
+  // reference is to the reader's buffer, reused by the next take: copy what must outlive the
+  // call. Returns the count.
   template <typename F>
   size_t Take(F&& on_sample) {
-    std::fill(buffers_.begin(), buffers_.end(), nullptr);
     const dds_return_t n =
-        CheckDds(dds_take(handle_, buffers_.data(), infos_.data(), buffers_.size(),
-                          static_cast<uint32_t>(buffers_.size())),
+        CheckDds(dds_take(handle_, slots_.samples(), slots_.infos(), slots_.size(), slots_.size()),
                  std::string("taking from ") + topic_name_);
-    struct LoanGuard {
-      Reader* self;
-      dds_return_t n;
-      ~LoanGuard() {
-        if (n > 0) dds_return_loan(self->handle_, self->buffers_.data(), n);
-      }
-    } guard{this, n};
     size_t delivered = 0;
     for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos_[i].valid_data) continue;
-      on_sample(*static_cast<const T*>(buffers_[i]));
+      if (!slots_.infos()[i].valid_data) continue;
+      on_sample(*static_cast<const T*>(slots_.sample(i)));
       ++delivered;
     }
     return delivered;
@@ -102,6 +148,46 @@ class Reader {
     return accepted;
   }
 
+  // Calls on_sample(const T&) on Cyclone's receive thread for every sample with data, from now
+  // until StopListening() or destruction; samples already waiting are delivered first (on the
+  // calling thread). on_sample must be quick (it holds up this domain's receive thread, which
+  // also throttles the writers: the flow control still applies) and must not call Wait/Take on
+  // this reader; do not use Wait/Take while listening. An exception thrown by on_sample is
+  // counted (listener_errors()) and the sample dropped, since it cannot cross Cyclone's thread.
+  void Listen(std::function<void(const T&)> on_sample) {
+    StopListening();
+    {
+      std::lock_guard lock(listen_mutex_);
+      on_listen_ = std::move(on_sample);
+    }
+    dds_listener_t* listener = dds_create_listener(this);
+    dds_lset_data_available(listener, &Reader::OnDataAvailable);
+    const dds_return_t rc = dds_set_listener(handle_, listener);
+    dds_delete_listener(listener);
+    CheckDds(rc, std::string("setting listener on ") + topic_name_);
+    listening_ = true;
+    Drain();
+  }
+
+  // As Listen, but only samples the validator accepts reach on_sample. The validator is used
+  // on the receive thread until StopListening(); keep it alive and leave it alone meanwhile.
+  void ListenValid(Validator<T>& validator, std::function<void(const T&)> on_sample) {
+    Listen([&validator, f = std::move(on_sample)](const T& sample) {
+      if (validator.Accept(sample)) f(sample);
+    });
+  }
+
+  // Returns once no on_sample call is running any more (Cyclone waits for it).
+  void StopListening() {
+    if (!listening_) return;
+    dds_set_listener(handle_, nullptr);
+    listening_ = false;
+    std::lock_guard lock(listen_mutex_);
+    on_listen_ = nullptr;
+  }
+
+  uint64_t listener_errors() const { return listener_errors_.load(); }
+
   int MatchedWriters() const {
     dds_subscription_matched_status_t status{};
     CheckDds(dds_get_subscription_matched_status(handle_, &status), "subscription status");
@@ -111,14 +197,42 @@ class Reader {
   dds_entity_t handle() const { return handle_; }
 
  private:
+  static void OnDataAvailable(dds_entity_t, void* arg) { static_cast<Reader*>(arg)->Drain(); }
+
+  // Takes until nothing is left: a DATA_AVAILABLE listener is not called again for samples
+  // that were already there, so stopping early could leave some waiting for the next arrival.
+  void Drain() {
+    std::lock_guard lock(listen_mutex_);
+    if (!on_listen_) return;
+    const uint32_t max = listen_slots_.size();
+    for (;;) {
+      const dds_return_t n = dds_take(handle_, listen_slots_.samples(), listen_slots_.infos(), max, max);
+      if (n <= 0) return;  // an error here has nobody to go to; the next arrival retries
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!listen_slots_.infos()[i].valid_data) continue;
+        try {
+          on_listen_(*static_cast<const T*>(listen_slots_.sample(i)));
+        } catch (...) {
+          ++listener_errors_;
+        }
+      }
+      if (static_cast<uint32_t>(n) < max) return;
+    }
+  }
+
   const char* topic_name_;
   dds_entity_t handle_ = 0;
   dds_entity_t waitset_ = 0;
   dds_entity_t condition_ = 0;
   dds_entity_t guard_ = 0;
-  std::vector<void*> buffers_;
-  std::vector<dds_sample_info_t> infos_;
+  detail::SampleSlots slots_;  // Take()
   std::atomic<bool> closed_{false};
+  // Listen(): the callback and its own samples, used by one thread at a time (listen_mutex_).
+  detail::SampleSlots listen_slots_;
+  std::mutex listen_mutex_;
+  std::function<void(const T&)> on_listen_;
+  bool listening_ = false;
+  std::atomic<uint64_t> listener_errors_{0};
 };
 
 }  // namespace apprentice::dds

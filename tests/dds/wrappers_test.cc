@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "core/common/error.h"
@@ -117,6 +119,107 @@ TEST(DdsWrappersTest, StreamKindBlocksThenTimesOutWhenReaderIsFull) {
     taken += reader.Take([](const TrajectoryChunk&) {});
   }
   EXPECT_EQ(taken, static_cast<size_t>(ok));
+}
+
+TEST(DdsWrappersTest, TakeReusesItsBuffersAcrossSampleSizes) {
+  Node node({0, testing::UniqueRunId("reuse"), "actor-0"});
+  Reader<TrajectoryChunk> reader(node, TopicTraits<TrajectoryChunk>::kName,
+                                 TopicTraits<TrajectoryChunk>::kKind, {}, 2);
+  Writer<TrajectoryChunk> writer(node);
+  ASSERT_TRUE(writer.WaitForReaders(1, 5s));
+  testing::ChunkBuilder b;
+  const std::vector<uint32_t> steps{8, 64, 3, 64, 1};
+  std::vector<uint32_t> lengths;
+  std::vector<float> last_obs;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    b.steps = steps[i];
+    ASSERT_EQ(writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (lengths.size() <= i && std::chrono::steady_clock::now() < deadline) {
+      if (!reader.Wait(100ms)) continue;
+      reader.Take([&](const TrajectoryChunk& c) {
+        lengths.push_back(c.num_steps);
+        EXPECT_EQ(c.observations._length, c.num_steps * 11);
+        EXPECT_EQ(c.actions._length, c.num_steps * 3);
+        last_obs.push_back(c.observations._buffer[c.observations._length - 1]);
+      });
+    }
+  }
+  EXPECT_EQ(lengths, steps);
+  for (size_t i = 0; i < steps.size() && i < last_obs.size(); ++i)
+    EXPECT_FLOAT_EQ(last_obs[i], static_cast<float>(i) + 0.001f * static_cast<float>(steps[i] * 11 - 1));
+}
+
+TEST(DdsWrappersTest, ListenDeliversEverythingInOrderUntilStopped) {
+  Node node({0, testing::UniqueRunId("listen"), "actor-0"});
+  Reader<TrajectoryChunk> reader(node, TopicTraits<TrajectoryChunk>::kName,
+                                 TopicTraits<TrajectoryChunk>::kKind, {}, 16);
+  Writer<TrajectoryChunk> writer(node);
+  ASSERT_TRUE(writer.WaitForReaders(1, 5s));
+  testing::ChunkBuilder b;
+  // Already waiting when Listen() starts: delivered too.
+  ASSERT_EQ(writer.Write(b.Build(0.0f)), WriteResult::kOk);
+  std::mutex mutex;
+  std::vector<uint64_t> seqs;
+  reader.Listen([&](const TrajectoryChunk& c) {
+    std::lock_guard lock(mutex);
+    seqs.push_back(c.header.seq);
+    if (c.header.seq == 7) throw std::runtime_error("counted, not fatal");
+  });
+  for (int i = 1; i < 100; ++i) ASSERT_EQ(writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  for (;;) {
+    {
+      std::lock_guard lock(mutex);
+      if (seqs.size() >= 100 || std::chrono::steady_clock::now() > deadline) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  reader.StopListening();
+  {
+    std::lock_guard lock(mutex);
+    ASSERT_EQ(seqs.size(), 100u);
+    for (size_t i = 0; i < seqs.size(); ++i) EXPECT_EQ(seqs[i], i + 1);
+  }
+  EXPECT_EQ(reader.listener_errors(), 1u);
+  // After StopListening, samples wait for Take again.
+  ASSERT_EQ(writer.Write(b.Build(100.0f)), WriteResult::kOk);
+  size_t taken = 0;
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (taken == 0 && std::chrono::steady_clock::now() < until)
+    if (reader.Wait(100ms)) taken += reader.Take([](const TrajectoryChunk& c) { EXPECT_EQ(c.header.seq, 101u); });
+  EXPECT_EQ(taken, 1u);
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(seqs.size(), 100u);
+}
+
+TEST(DdsWrappersTest, BatchingWriterFlushesAndOtherWritersStillSendEachWrite) {
+  Node node({0, testing::UniqueRunId("batch"), "actor-0"});
+  Reader<TrajectoryChunk> chunks(node);
+  Reader<Control> control(node);
+  QosOptions batched;
+  batched.write_batching = true;
+  Writer<TrajectoryChunk> chunk_writer(node, TopicTraits<TrajectoryChunk>::kName,
+                                       TopicKind::kStream, batched);
+  Writer<Control> control_writer(node);  // created after batching was switched on
+  EXPECT_TRUE(chunk_writer.batching());
+  EXPECT_FALSE(control_writer.batching());
+  ASSERT_TRUE(chunk_writer.WaitForReaders(1, 5s));
+  ASSERT_TRUE(control_writer.WaitForReaders(1, 5s));
+  testing::ChunkBuilder b;
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(chunk_writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
+  chunk_writer.Flush();
+  auto c = testing::MakeControl(apprentice_msg_CONTROL_PAUSE);
+  ASSERT_EQ(control_writer.Write(c), WriteResult::kOk);
+  size_t n_chunks = 0, n_control = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while ((n_chunks < 10 || n_control < 1) && std::chrono::steady_clock::now() < deadline) {
+    if (chunks.Wait(20ms)) n_chunks += chunks.Take([](const TrajectoryChunk&) {});
+    if (control.Wait(20ms)) n_control += control.Take([](const Control&) {});
+  }
+  EXPECT_EQ(n_chunks, 10u);
+  EXPECT_EQ(n_control, 1u);
+  EXPECT_TRUE(chunk_writer.WaitForAcks(5s));
 }
 
 TEST(DdsWrappersTest, BadIdentifiersAreInvalidArguments) {
