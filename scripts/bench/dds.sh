@@ -1,12 +1,33 @@
 #!/usr/bin/env bash
 # DDS throughput between two processes (chunk ~4 KiB, weights ~300 KiB) beside ddsperf.
 # Both run over the loopback profile with reliable keep-all QoS, in the same script, so the
-# ratios compare like with like on this machine at this moment. Usage: bench.sh dds [SECONDS]
+# ratios compare like with like on this machine at this moment. Usage: bench.sh dds [SECONDS] [ROUNDS]
+#
+# How both sides are measured (the same way): each subscriber counts what arrives per second;
+# a measurement's rate is the median of its per-second rates with the first and the last
+# interval dropped (start-up/warm-up and the partial tail). ddsperf prints those per-second rates
+# itself; dds_throughput computes them the same way from its first received sample on. The
+# machine is shared and noisy, so the script runs ROUNDS alternating rounds (ours, ddsperf, ours,
+# ddsperf, ... for each size) and each side's figure is the median over its rounds.
+#
+# Endpoint settings, like for like with ddsperf's defaults (ddsperf.c, Cyclone 0.10):
+#  - its publisher enables write batching (dds_write_set_batch(true)): writes are packed into
+#    full packets (about 3 chunks per sendmsg instead of 1). Our chunk writer uses the same
+#    Cyclone feature through QosOptions::write_batching and flushes at the end (--no-batch turns
+#    it off). Production chunk writers keep it off unless they opt in (core/dds/qos.h).
+#  - its subscriber takes on Cyclone's receive thread (a DATA_AVAILABLE listener), not on a
+#    waitset in a thread of its own; ours uses Reader::Listen, the same thing (--waitset for the
+#    other way). ddsperf's own "sub waitset" mode reaches about half its default rate here.
+#  - reliable, KEEP_ALL on both sides; ours keeps the production resource limits (512 samples).
+# Each round also reports our chunk rate without batching and with a waitset reader, so the
+# figures of the production defaults stay visible.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-5}
-bin=build/bin/dds_throughput
-cmake --build build -j2 --target dds_throughput >/dev/null
+rounds=${2:-3}
+build=${APPRENTICE_BUILD_DIR:-build}  # bench.sh builds in build/; override to iterate elsewhere
+bin=$build/bin/dds_throughput
+cmake --build "$build" -j2 --target dds_throughput >/dev/null
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/deploy/cyclonedds-loopback.xml}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -15,13 +36,14 @@ median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) print 0; else print (NR %
 
 # ours KIND -> "msgs_per_s mb_per_s"
 ours() {
-  local run="bench-dds-$$-$1"
-  "$bin" sub --run "$run" --kind "$1" --seconds "$seconds" >"$tmp/sub.$1" &
+  local run="bench-dds-$$-$1-$RANDOM"
+  local kind=$1; shift
+  "$bin" sub --run "$run" --kind "$kind" --seconds "$seconds" "$@" >"$tmp/sub.$kind" 2>"$tmp/sub.$kind.err" &
   local sub=$!
   sleep 0.5
-  "$bin" pub --run "$run" --kind "$1" --seconds "$seconds" 2>/dev/null
+  "$bin" pub --run "$run" --kind "$kind" --seconds "$seconds" "$@" 2>/dev/null
   wait "$sub"
-  sed -E 's/msgs_per_s=([0-9.]+) mb_per_s=([0-9.]+).*/\1 \2/' "$tmp/sub.$1"
+  sed -E 's/msgs_per_s=([0-9.]+) mb_per_s=([0-9.]+).*/\1 \2/' "$tmp/sub.$kind"
 }
 
 # ddsperf SIZE -> "msgs_per_s mb_per_s": median of its per-second rates, first and last dropped.
@@ -40,14 +62,27 @@ ddsperf_rate() {
   awk -v k="$k" -v mb="$mb" 'BEGIN {printf "%.1f %.2f\n", k * 1000, mb / 8}'
 }
 
-echo "dds: ${seconds}s per measurement, profile $CYCLONEDDS_URI"
-read -r chunk_msgs chunk_mb < <(ours chunk)
-read -r perf_chunk_msgs perf_chunk_mb < <(ddsperf_rate 4k)
-read -r weights_msgs weights_mb < <(ours weights)
-read -r perf_weights_msgs perf_weights_mb < <(ddsperf_rate 300k)
+echo "dds: ${seconds}s per measurement, $rounds alternating rounds, profile $CYCLONEDDS_URI"
+: >"$tmp/chunk" >"$tmp/chunk_plain" >"$tmp/perf4k" >"$tmp/weights" >"$tmp/perf300k"
+for ((i = 1; i <= rounds; i++)); do
+  ours chunk >>"$tmp/chunk"
+  ours chunk --no-batch --waitset >>"$tmp/chunk_plain"
+  ddsperf_rate 4k >>"$tmp/perf4k"
+  ours weights >>"$tmp/weights"
+  ddsperf_rate 300k >>"$tmp/perf300k"
+  printf 'round %d: chunk %s msgs/s (unbatched+waitset %s), ddsperf 4k %s msgs/s, weights %s MB/s, ddsperf 300k %s MB/s\n' "$i" \
+    "$(tail -1 "$tmp/chunk" | cut -d' ' -f1)" "$(tail -1 "$tmp/chunk_plain" | cut -d' ' -f1)" "$(tail -1 "$tmp/perf4k" | cut -d' ' -f1)" \
+    "$(tail -1 "$tmp/weights" | cut -d' ' -f2)" "$(tail -1 "$tmp/perf300k" | cut -d' ' -f2)"
+done
+col() { cut -d' ' -f"$2" "$tmp/$1" | median; }
+chunk_msgs=$(col chunk 1) chunk_mb=$(col chunk 2) plain_msgs=$(col chunk_plain 1) plain_mb=$(col chunk_plain 2)
+perf_chunk_msgs=$(col perf4k 1) perf_chunk_mb=$(col perf4k 2)
+weights_msgs=$(col weights 1) weights_mb=$(col weights 2)
+perf_weights_msgs=$(col perf300k 1) perf_weights_mb=$(col perf300k 2)
 
-printf '%-26s %14s %12s\n' "" "msgs/s" "MB/s"
+printf '%-26s %14s %12s   (median of %d rounds)\n' "" "msgs/s" "MB/s" "$rounds"
 printf '%-26s %14.0f %12.1f\n' "apprentice chunk (4 KiB)" "$chunk_msgs" "$chunk_mb"
+printf '%-26s %14.0f %12.1f\n' "  unbatched, waitset" "$plain_msgs" "$plain_mb"
 printf '%-26s %14.0f %12.1f\n' "ddsperf 4 KiB" "$perf_chunk_msgs" "$perf_chunk_mb"
 printf '%-26s %14.0f %12.1f\n' "apprentice weights (300K)" "$weights_msgs" "$weights_mb"
 printf '%-26s %14.0f %12.1f\n' "ddsperf 300 KiB" "$perf_weights_msgs" "$perf_weights_mb"

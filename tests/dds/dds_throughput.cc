@@ -1,11 +1,20 @@
 // Throughput between two processes over DDS, for scripts/bench/dds.sh:
 //   dds_throughput pub  --run R --kind chunk|weights --seconds S
 //   dds_throughput sub  --run R --kind chunk|weights --seconds S
-// The subscriber prints one line "msgs_per_s=... mb_per_s=..." measured from its first to its
-// last received sample; both use the reliable keep-all stream QoS (as ddsperf -k all).
+// The subscriber counts what it receives per one-second interval from its first sample on and
+// prints one line "msgs_per_s=... mb_per_s=... intervals=... total_msgs_per_s=... count=...":
+// the rates are the median of the per-second rates with the first and last interval dropped,
+// as ddsperf reports its rate (so start-up and the tail count the same way on both sides);
+// total_msgs_per_s is the plain average from first to last sample, for reference. Both use the
+// reliable keep-all stream QoS (as ddsperf -k all). As ddsperf by default, the chunk publisher
+// uses write batching (--no-batch: without) and the subscriber takes on Cyclone's receive thread
+// with Reader::Listen (--waitset: Wait/Take on its own thread).
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -31,11 +40,14 @@ size_t ChunkBytes(const TrajectoryChunk& c) {
               c.boundary_steps._length) + c.step_flags._length + 200;
 }
 
-int Publish(Node& node, const std::string& kind, double seconds, const QosOptions& qos) {
+int Publish(Node& node, const std::string& kind, double seconds, const QosOptions& qos,
+            bool batch) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
   uint64_t sent = 0;
   if (kind == "chunk") {
-    Writer<TrajectoryChunk> w(node, kChunkTopic, TopicKind::kStream, qos);
+    QosOptions chunk_qos = qos;
+    chunk_qos.write_batching = batch;
+    Writer<TrajectoryChunk> w(node, kChunkTopic, TopicKind::kStream, chunk_qos);
     if (!w.WaitForReaders(1, std::chrono::seconds(10))) return 1;
     testing::ChunkBuilder b;
     b.steps = 64;
@@ -43,6 +55,7 @@ int Publish(Node& node, const std::string& kind, double seconds, const QosOption
     std::fprintf(stderr, "pub: chunk of %zu bytes\n", ChunkBytes(chunk));
     while (Clock::now() < deadline)
       if (w.Write(chunk) == WriteResult::kOk) ++sent;
+    w.Flush();
   } else {
     Writer<PolicyWeights> w(node, kWeightsTopic, TopicKind::kStream, qos);
     if (!w.WaitForReaders(1, std::chrono::seconds(10))) return 1;
@@ -57,33 +70,92 @@ int Publish(Node& node, const std::string& kind, double seconds, const QosOption
   return 0;
 }
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 template <typename T>
 int Subscribe(Node& node, const char* topic, double seconds, size_t (*bytes)(const T&),
-              const QosOptions& qos) {
+              const QosOptions& qos, bool listen) {
   Reader<T> r(node, topic, TopicKind::kStream, qos, 256);
   const auto stop = Clock::now() + std::chrono::duration<double>(seconds + 10);
-  uint64_t count = 0, total_bytes = 0;
-  Clock::time_point first{}, last{};
+  // Written by whichever thread receives (Cyclone's in listener mode), read by this one.
+  std::atomic<uint64_t> count{0}, total_bytes{0};
+  std::atomic<int64_t> first_ns{0}, last_ns{0};
+  auto on_sample = [&](const T& s) {
+    const int64_t now = Clock::now().time_since_epoch().count();
+    if (count.load(std::memory_order_relaxed) == 0) first_ns.store(now);
+    total_bytes.fetch_add(bytes(s), std::memory_order_relaxed);
+    last_ns.store(now, std::memory_order_relaxed);
+    count.fetch_add(1, std::memory_order_release);
+  };
+  if (listen) r.Listen(on_sample);
+  // Per-second intervals from the first sample on: [tick, tick + 1 s).
+  Clock::time_point tick{};
+  bool ticking = false;
+  uint64_t tick_count = 0, tick_bytes = 0, seen = 0;
+  std::vector<double> rates, mb_rates;
   auto idle_since = Clock::now();
-  while (Clock::now() < stop) {
-    if (!r.Wait(std::chrono::milliseconds(200))) {
-      if (count > 0 && Clock::now() - idle_since > std::chrono::milliseconds(500)) break;
-      continue;
+  auto close_intervals = [&](Clock::time_point now) {
+    const uint64_t c = count.load(std::memory_order_acquire), b = total_bytes.load();
+    if (!ticking) {
+      if (c == 0) return;
+      ticking = true;
+      tick = Clock::time_point(Clock::duration(first_ns.load()));
     }
-    r.Take([&](const T& s) {
-      if (count == 0) first = Clock::now();
-      ++count;
-      total_bytes += bytes(s);
-    });
-    last = idle_since = Clock::now();
+    while (now - tick >= std::chrono::seconds(1)) {
+      rates.push_back(static_cast<double>(c - tick_count));
+      mb_rates.push_back(static_cast<double>(b - tick_bytes) / 1e6);
+      tick += std::chrono::seconds(1);
+      tick_count = c;
+      tick_bytes = b;
+    }
+  };
+  while (Clock::now() < stop) {
+    if (listen) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    } else if (r.Wait(std::chrono::milliseconds(20))) {
+      r.Take(on_sample);
+    }
+    const auto now = Clock::now();
+    close_intervals(now);
+    const uint64_t c = count.load(std::memory_order_acquire);
+    if (c != seen) {
+      seen = c;
+      idle_since = now;
+    } else if (c > 0 && now - idle_since > std::chrono::milliseconds(500)) {
+      break;
+    }
   }
-  if (count < 2) {
-    std::fprintf(stderr, "sub: received %llu samples\n", static_cast<unsigned long long>(count));
+  r.StopListening();
+  const uint64_t n = count.load(), nbytes = total_bytes.load();
+  if (n < 2) {
+    std::fprintf(stderr, "sub: received %llu samples\n", static_cast<unsigned long long>(n));
     return 1;
   }
+  const auto first = Clock::time_point(Clock::duration(first_ns.load()));
+  const auto last = Clock::time_point(Clock::duration(last_ns.load()));
+  // The interval in progress when the stream stopped is partial: it is the tail. It and the
+  // first one (warm-up) are dropped, as ddsperf drops its first and last.
+  if (n > tick_count && last > tick) {
+    const double part = std::chrono::duration<double>(last - tick).count();
+    rates.push_back(static_cast<double>(n - tick_count) / part);
+    mb_rates.push_back(static_cast<double>(nbytes - tick_bytes) / 1e6 / part);
+  }
+  std::string per_second;
+  for (double k : rates) per_second += (per_second.empty() ? "" : ",") + std::to_string(static_cast<long>(k));
+  std::fprintf(stderr, "sub: per-second rates %s\n", per_second.c_str());
+  if (rates.size() >= 3) {
+    rates = std::vector<double>(rates.begin() + 1, rates.end() - 1);
+    mb_rates = std::vector<double>(mb_rates.begin() + 1, mb_rates.end() - 1);
+  }
   const double span = std::chrono::duration<double>(last - first).count();
-  std::printf("msgs_per_s=%.1f mb_per_s=%.2f count=%llu\n", (count - 1) / span,
-              total_bytes / span / 1e6, static_cast<unsigned long long>(count));
+  std::printf("msgs_per_s=%.1f mb_per_s=%.2f intervals=%zu total_msgs_per_s=%.1f count=%llu\n",
+              Median(rates), Median(mb_rates), rates.size(), (n - 1) / span,
+              static_cast<unsigned long long>(n));
   return 0;
 }
 
@@ -102,12 +174,19 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "how long the publisher sends");
   QosOptions qos;
   app.add_option("--max-samples", qos.stream_max_samples, "reader resource limit");
+  bool batch = true;
+  app.add_flag("--batch,!--no-batch", batch,
+               "chunk writer with write batching, as ddsperf (default) or without");
+  bool listen = true;
+  app.add_flag("--listen,!--waitset", listen,
+               "subscriber takes on Cyclone's receive thread, as ddsperf (default), or waits on "
+               "a waitset in its own thread");
   CLI11_PARSE(app, argc, argv);
   try {
     Node node({0, run, role});
-    if (role == "pub") return Publish(node, kind, seconds, qos);
-    if (kind == "chunk") return Subscribe<TrajectoryChunk>(node, kChunkTopic, seconds, ChunkBytes, qos);
-    return Subscribe<PolicyWeights>(node, kWeightsTopic, seconds, WeightsBytes, qos);
+    if (role == "pub") return Publish(node, kind, seconds, qos, batch);
+    if (kind == "chunk") return Subscribe<TrajectoryChunk>(node, kChunkTopic, seconds, ChunkBytes, qos, listen);
+    return Subscribe<PolicyWeights>(node, kWeightsTopic, seconds, WeightsBytes, qos, listen);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_throughput: %s\n", e.what());
     return 1;
