@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Starts an apprentice cluster on this machine: replay server, discriminator (POfD/GAIL only),
-# learner, an evaluator and A actor processes per core (pinned), from one config file.
+# Starts an apprentice cluster on this machine: replay server, discriminator (POfD/GAIL, or
+# learner.shaping.lambda1 > 0), learner, an evaluator and A pinned actors per core, from one config.
 # Logs, stats and checkpoints go under runs/<name>/. Ctrl-C (or the step/time budget) stops
 # everything cleanly after a checkpoint; a crashed actor is restarted.
 #
@@ -78,6 +78,27 @@ get() {  # file section key default
   echo "$v"
 }
 
+# learner.shaping.lambda1 of a config (block or flow style; a --set override wins); 0 when absent.
+shaping_lambda1() {  # file
+  local v o
+  v=$(awk '
+    function flow(text,   m) {  # lambda1 of a "shaping: {...}" flow mapping in text
+      if (!match(text, /shaping:[ ]*\{[^}]*\}/)) return ""
+      m = substr(text, RSTART, RLENGTH)
+      if (!match(m, /[{,][ ]*lambda1:[ ]*[^,} ]+/)) return ""
+      m = substr(m, RSTART, RLENGTH); sub(/.*lambda1:[ ]*/, "", m); return m
+    }
+    { line = $0; sub(/[ ]*#.*/, "", line) }
+    line !~ /[^ ]/ { next }
+    line ~ /^[^ ]/ { top = line; sub(/:.*/, "", top); in_shaping = 0; if (top == "learner" && (f = flow(line)) != "") v = f; next }
+    top != "learner" { next }
+    in_shaping { match(line, /^ */); if (RLENGTH <= indent) in_shaping = 0; else if (line ~ /^ +lambda1:/) { sub(/^ +lambda1:[ ]*/, "", line); v = line } }
+    line ~ /^ +shaping:/ { if ((f = flow(line)) != "") v = f; match(line, /^ */); indent = RLENGTH; in_shaping = (line ~ /shaping:[ ]*$/) }
+    END { print v }' "$1")
+  for o in "${overrides[@]}"; do [[ "$o" == learner.shaping.lambda1=* ]] && v=${o#learner.shaping.lambda1=}; done
+  echo "${v:-0}"
+}
+
 if [ -n "$resume" ]; then
   [ -f "$resume/config.yaml" ] || { echo "launch_cluster.sh: $resume/config.yaml not found: nothing to resume" >&2; exit 2; }
   run_dir=$resume
@@ -147,11 +168,16 @@ trap 'for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done' EXIT
 echo "apprentice: run '$name' ($algorithm) in $run_dir, $((actors_per_core * cores)) actors on $cores cores"
 start replay replay-server "$run_dir/logs/replay.log" "$BIN/apprentice-replay-server" "${common[@]}" --id replay "${resume_flag[@]}"
 check_started replay 1
+with_discriminator=0
 case "$algorithm" in
-  pofd-*|gail)
-    start discriminator discriminator "$run_dir/logs/discriminator.log" "$BIN/apprentice-discriminator" "${common[@]}" --id discriminator "${resume_flag[@]}"
-    check_started discriminator 1 ;;
+  pofd-*|gail) with_discriminator=1 ;;
+  ddpgfd|ddpg|td3)  # POfD-shaped rewards: the learner follows the discriminator's weights
+    awk -v x="$(shaping_lambda1 "$config")" 'BEGIN { exit !(x + 0 > 0) }' && with_discriminator=1 ;;
 esac
+if [ "$with_discriminator" = 1 ]; then
+  start discriminator discriminator "$run_dir/logs/discriminator.log" "$BIN/apprentice-discriminator" "${common[@]}" --id discriminator "${resume_flag[@]}"
+  check_started discriminator 1
+fi
 start learner learner "$run_dir/logs/learner.log" "$BIN/apprentice-learner" "${common[@]}" --id learner "${resume_flag[@]}"
 check_started learner 1
 start evaluator evaluator "$run_dir/logs/evaluator.log" "$BIN/apprentice-actor" "${common[@]}" --eval --id evaluator

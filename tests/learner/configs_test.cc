@@ -1,12 +1,14 @@
 // Every experiment config of the off-policy learners parses, and its sections agree: the
 // replay's dims are the task's, the learner samples a table the replay enables, the request fits
-// the table's bounds, and the stated updates-per-env-step is the replay's ratio.
+// the table's bounds, the stated updates-per-env-step is the replay's ratio, and a config with
+// POfD-shaped rewards is one the discriminator server accepts.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "core/envs/registry.h"
 #include "core/policy/policy_config.h"
+#include "discriminator_server/settings.h"
 #include "learner/ddpgfd/settings.h"
 #include "replay_server/replay_service.h"
 
@@ -38,6 +40,8 @@ TEST(Configs, OffPolicyExperimentsAreConsistent) {
       EXPECT_NEAR(table->rate_limiter.samples_per_insert / s.batch_size, s.updates_per_env_step, 1e-6);
     if (s.pretrain_steps > 0 || s.min_demo_fraction > 0) EXPECT_FALSE(r.demos_path.empty());
     if (config.Has("demos.path")) EXPECT_EQ(config.Get<std::string>("demos.path"), r.demos_path);
+    // POfD-shaped rewards: the discriminator server must accept the same file (demos, network).
+    if (s.shaping.uses_discriminator()) discriminator::ReadDiscriminatorSettings(config);
     ++checked;
   }
   EXPECT_GE(checked, 6);
