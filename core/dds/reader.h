@@ -177,7 +177,8 @@ class Reader {
     });
   }
 
-  // Returns once no on_sample call is running any more (Cyclone waits for it).
+  // Returns once no on_sample call is running any more (Cyclone waits for it), so it must not be
+  // called from on_sample itself.
   void StopListening() {
     if (!listening_) return;
     dds_set_listener(handle_, nullptr);
