@@ -13,6 +13,17 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// A short writer history: with the replay server's short reader queue, a rate-limited server
+// stops the actor within a few chunks instead of hundreds (the replay ratio then holds).
+// Write batching packs the K chunks of one step into full packets (Run() flushes once per step):
+// about a third of the sendmsg calls, as ddsperf does (scripts/bench/dds.sh).
+dds::QosOptions ChunkQos(const ActorSettings& s) {
+  dds::QosOptions q;
+  q.stream_max_samples = s.publish_backlog;
+  q.write_batching = true;
+  return q;
+}
+
 }  // namespace
 
 Actor::Actor(dds::Node& node, const Config& config, ActorIdentity identity)
@@ -23,7 +34,8 @@ Actor::Actor(dds::Node& node, const Config& config, ActorIdentity identity)
       policy_(policy::ReadPolicyConfig(config, envs_.spec()), settings_.seed),
       weights_(node, policy_, &rejects_),
       control_(node, "actor", &rejects_),
-      chunk_writer_(node),
+      chunk_writer_(node, dds::TopicTraits<dds::TrajectoryChunk>::kName,
+                    dds::TopicTraits<dds::TrajectoryChunk>::kKind, ChunkQos(settings_)),
       episode_writer_(node),
       stats_writer_(node),
       assembler_(settings_.num_envs, envs_.spec().obs_dim, envs_.spec().act_dim, settings_.chunk_length,
@@ -63,14 +75,16 @@ void Actor::PublishChunk(int env) {
   bool sent = false;
   while (!sent) {
     sent = chunk_writer_.Write(msg) == dds::WriteResult::kOk;
-    if (sent || Clock::now() >= deadline || TerminationRequested()) break;
+    // A stop command must not wait out the flow-control timeout (the launcher's clean stop).
+    if (sent || Clock::now() >= deadline || ShouldStop()) break;
   }
   counters_.publish_wait_s += std::chrono::duration<double>(Clock::now() - start).count();
   if (sent) {
     ++counters_.chunks_published;
   } else {
     ++counters_.chunks_dropped;
-    spdlog::warn("dropped a chunk of env {} after {:.1f} s of flow control", env, settings_.publish_timeout_s);
+    spdlog::warn("dropped a chunk of env {} after {:.1f} s of flow control{}", env,
+                 std::chrono::duration<double>(Clock::now() - start).count(), stop_ ? " (stopping)" : "");
   }
   assembler_.Restart(env);
 }
@@ -78,6 +92,7 @@ void Actor::PublishChunk(int env) {
 void Actor::PublishAllPartial() {
   for (int e = 0; e < envs_.size(); ++e)
     if (!assembler_.Empty(e)) PublishChunk(e);
+  chunk_writer_.Flush();
 }
 
 void Actor::PublishEpisode(int env, const envs::StepResult& last) {
@@ -171,6 +186,7 @@ void Actor::Run(uint64_t max_env_steps) {
       }
       if (assembler_.Full(e)) PublishChunk(e);
     }
+    chunk_writer_.Flush();
     if (stats_ticker_.Due()) PublishStats(false);
   }
   PublishAllPartial();

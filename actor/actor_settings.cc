@@ -40,6 +40,8 @@ ActorSettings ReadActorSettings(const Config& c) {
   s.ou_theta = c.Get<double>("actor.noise.ou_theta", 0.15);
   s.publish_timeout_s = c.Get<double>("actor.publish_timeout_s", 30.0);
   if (!(s.publish_timeout_s > 0)) Bad(c, "actor.publish_timeout_s", "must be > 0");
+  s.publish_backlog = c.Get<int>("actor.publish_backlog", s.publish_backlog);
+  if (s.publish_backlog < 1) Bad(c, "actor.publish_backlog", "must be >= 1");
   s.stats_period_s = c.Get<double>("actor.stats_period_s", 1.0);
   if (!(s.stats_period_s > 0)) Bad(c, "actor.stats_period_s", "must be > 0");
   s.eval_episodes = c.Get<int>("evaluator.episodes", 5);

@@ -11,6 +11,7 @@
 //   actor.noise.spread           σ of the last actor = scale / spread (geometric, as Ape-X) [1]
 //   actor.noise.ou_theta         [0.15]
 //   actor.publish_timeout_s      longest wait on flow control before a chunk is dropped [30]
+//   actor.publish_backlog        chunks the writer may hold unacknowledged before it blocks [16]
 //   actor.stats_period_s         [1]
 //   evaluator.episodes           episodes per evaluation round [5]
 //   evaluator.seed               seed of evaluation episode j is seed + j [12345]
@@ -39,6 +40,7 @@ struct ActorSettings {
   double noise_spread = 1.0;
   double ou_theta = 0.15;
   double publish_timeout_s = 30;
+  int publish_backlog = 16;
   double stats_period_s = 1;
   int eval_episodes = 5;
   uint64_t eval_seed = 12345;

@@ -128,6 +128,10 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
   }
   c.max_request_wait = milliseconds(r.Get<int64_t>("max_request_wait_ms", 1000));
   c.checkpoint_every_s = r.Get<double>("checkpoint.every_s", 300.0);
+  c.chunk_backlog = r.Get<int>("chunk_backlog", c.chunk_backlog);
+  if (c.chunk_backlog < 1) {
+    throw Error(ErrorCode::kConfig, config.source() + ": field 'replay.chunk_backlog': must be >= 1");
+  }
   for (const char* name : {"prioritized", "uniform"}) {
     const std::string key = std::string("tables.") + name;
     const bool enabled = r.Get<bool>(key + ".enabled", std::string(name) == "prioritized");
@@ -225,7 +229,13 @@ void ReplayService::RestoreFrom(const std::string& path) {
 }
 
 void ReplayService::ChunkLoop() {
-  dds::Reader<dds::TrajectoryChunk> reader(node_);
+  dds::QosOptions qos;
+  qos.stream_max_samples = config_.chunk_backlog;
+  // Taken in small groups: what a take holds waits for the rate limiter too, on top of the
+  // reader's own backlog.
+  dds::Reader<dds::TrajectoryChunk> reader(node_, dds::TopicTraits<dds::TrajectoryChunk>::kName,
+                                           dds::TopicTraits<dds::TrajectoryChunk>::kKind, qos,
+                                           /*max_take=*/8);
   dds::Validator<dds::TrajectoryChunk> validator(node_.run_id(), Limits(config_), &dds_rejects_);
   while (running_) {
     if (!reader.Wait(milliseconds(100))) continue;

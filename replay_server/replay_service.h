@@ -39,6 +39,10 @@ struct ReplayServiceConfig {
   std::chrono::milliseconds max_request_wait{1000};
   std::string checkpoint_path;             // "" = no checkpoints
   double checkpoint_every_s = 300.0;       // ≤ 0: only on signal/command
+  // Trajectory chunks the DDS reader may hold while the rate limiter holds inserts back. Small,
+  // so that backpressure reaches the actors at once and the updates-per-env-step ratio holds
+  // (with DDS's default 512 an actor ran ~700 chunks ahead of the learner).
+  int chunk_backlog = 32;
 };
 
 // Reads the `replay` section (see replay_server/README.md for the keys). Error(kConfig).

@@ -19,8 +19,11 @@
 #    waitset in a thread of its own; ours uses Reader::Listen, the same thing (--waitset for the
 #    other way). ddsperf's own "sub waitset" mode reaches about half its default rate here.
 #  - reliable, KEEP_ALL on both sides; ours keeps the production resource limits (512 samples).
-# Each round also reports our chunk rate without batching and with a waitset reader, so the
-# figures of the production defaults stay visible.
+# Each round also reports our chunk rate as the processes use it — the actor batches its chunk
+# writes (flushing once per env step), the replay server takes chunks on a waitset in its own
+# thread, because its rate limiter blocks while taking and must not hold Cyclone's receive thread
+# — and with neither (unbatched + waitset), so the figures of every path stay visible:
+# chunk_production_ratio_vs_ddsperf is the first.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-5}
@@ -63,29 +66,32 @@ ddsperf_rate() {
 }
 
 echo "dds: ${seconds}s per measurement, $rounds alternating rounds, profile $CYCLONEDDS_URI"
-: >"$tmp/chunk" >"$tmp/chunk_plain" >"$tmp/perf4k" >"$tmp/weights" >"$tmp/perf300k"
+: >"$tmp/chunk" >"$tmp/chunk_prod" >"$tmp/chunk_plain" >"$tmp/perf4k" >"$tmp/weights" >"$tmp/perf300k"
 for ((i = 1; i <= rounds; i++)); do
   ours chunk >>"$tmp/chunk"
+  ours chunk --waitset >>"$tmp/chunk_prod"
   ours chunk --no-batch --waitset >>"$tmp/chunk_plain"
   ddsperf_rate 4k >>"$tmp/perf4k"
   ours weights >>"$tmp/weights"
   ddsperf_rate 300k >>"$tmp/perf300k"
-  printf 'round %d: chunk %s msgs/s (unbatched+waitset %s), ddsperf 4k %s msgs/s, weights %s MB/s, ddsperf 300k %s MB/s\n' "$i" \
-    "$(tail -1 "$tmp/chunk" | cut -d' ' -f1)" "$(tail -1 "$tmp/chunk_plain" | cut -d' ' -f1)" "$(tail -1 "$tmp/perf4k" | cut -d' ' -f1)" \
+  printf 'round %d: chunk %s msgs/s (batched+waitset %s, unbatched+waitset %s), ddsperf 4k %s msgs/s, weights %s MB/s, ddsperf 300k %s MB/s\n' "$i" \
+    "$(tail -1 "$tmp/chunk" | cut -d' ' -f1)" "$(tail -1 "$tmp/chunk_prod" | cut -d' ' -f1)" "$(tail -1 "$tmp/chunk_plain" | cut -d' ' -f1)" "$(tail -1 "$tmp/perf4k" | cut -d' ' -f1)" \
     "$(tail -1 "$tmp/weights" | cut -d' ' -f2)" "$(tail -1 "$tmp/perf300k" | cut -d' ' -f2)"
 done
 col() { cut -d' ' -f"$2" "$tmp/$1" | median; }
-chunk_msgs=$(col chunk 1) chunk_mb=$(col chunk 2) plain_msgs=$(col chunk_plain 1) plain_mb=$(col chunk_plain 2)
+chunk_msgs=$(col chunk 1) chunk_mb=$(col chunk 2) prod_msgs=$(col chunk_prod 1) prod_mb=$(col chunk_prod 2) plain_msgs=$(col chunk_plain 1) plain_mb=$(col chunk_plain 2)
 perf_chunk_msgs=$(col perf4k 1) perf_chunk_mb=$(col perf4k 2)
 weights_msgs=$(col weights 1) weights_mb=$(col weights 2)
 perf_weights_msgs=$(col perf300k 1) perf_weights_mb=$(col perf300k 2)
 
 printf '%-26s %14s %12s   (median of %d rounds)\n' "" "msgs/s" "MB/s" "$rounds"
 printf '%-26s %14.0f %12.1f\n' "apprentice chunk (4 KiB)" "$chunk_msgs" "$chunk_mb"
+printf '%-26s %14.0f %12.1f\n' "  batched, waitset (prod.)" "$prod_msgs" "$prod_mb"
 printf '%-26s %14.0f %12.1f\n' "  unbatched, waitset" "$plain_msgs" "$plain_mb"
 printf '%-26s %14.0f %12.1f\n' "ddsperf 4 KiB" "$perf_chunk_msgs" "$perf_chunk_mb"
 printf '%-26s %14.0f %12.1f\n' "apprentice weights (300K)" "$weights_msgs" "$weights_mb"
 printf '%-26s %14.0f %12.1f\n' "ddsperf 300 KiB" "$perf_weights_msgs" "$perf_weights_mb"
 chunk_ratio=$(awk -v a="$chunk_msgs" -v b="$perf_chunk_msgs" 'BEGIN {printf "%.2f", (b > 0 ? a / b : 0)}')
+prod_ratio=$(awk -v a="$prod_msgs" -v b="$perf_chunk_msgs" 'BEGIN {printf "%.2f", (b > 0 ? a / b : 0)}')
 weights_ratio=$(awk -v a="$weights_mb" -v b="$perf_weights_mb" 'BEGIN {printf "%.2f", (b > 0 ? a / b : 0)}')
-echo "RESULT dds chunk_msgs_per_s=$(printf '%.0f' "$chunk_msgs") chunk_ratio_vs_ddsperf=$chunk_ratio weights_mb_per_s=$(printf '%.1f' "$weights_mb") weights_ratio_vs_ddsperf=$weights_ratio"
+echo "RESULT dds chunk_msgs_per_s=$(printf '%.0f' "$chunk_msgs") chunk_ratio_vs_ddsperf=$chunk_ratio chunk_production_ratio_vs_ddsperf=$prod_ratio weights_mb_per_s=$(printf '%.1f' "$weights_mb") weights_ratio_vs_ddsperf=$weights_ratio"

@@ -41,7 +41,7 @@ size_t ChunkBytes(const TrajectoryChunk& c) {
 }
 
 int Publish(Node& node, const std::string& kind, double seconds, const QosOptions& qos,
-            bool batch) {
+            bool batch, int flush_every) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
   uint64_t sent = 0;
   if (kind == "chunk") {
@@ -53,8 +53,11 @@ int Publish(Node& node, const std::string& kind, double seconds, const QosOption
     b.steps = 64;
     auto& chunk = b.Build();
     std::fprintf(stderr, "pub: chunk of %zu bytes\n", ChunkBytes(chunk));
-    while (Clock::now() < deadline)
+    // Flush every flush_every writes, as an actor with that many envs flushes once per step.
+    while (Clock::now() < deadline) {
       if (w.Write(chunk) == WriteResult::kOk) ++sent;
+      if (flush_every > 0 && sent % static_cast<uint64_t>(flush_every) == 0) w.Flush();
+    }
     w.Flush();
   } else {
     Writer<PolicyWeights> w(node, kWeightsTopic, TopicKind::kStream, qos);
@@ -175,8 +178,12 @@ int main(int argc, char** argv) {
   QosOptions qos;
   app.add_option("--max-samples", qos.stream_max_samples, "reader resource limit");
   bool batch = true;
+  int flush_every = 8;
   app.add_flag("--batch,!--no-batch", batch,
                "chunk writer with write batching, as ddsperf (default) or without");
+  app.add_option("--flush-every", flush_every,
+                 "with batching: flush after this many writes, as an actor with that many envs "
+                 "does once per step (0: only when packets fill)");
   bool listen = true;
   app.add_flag("--listen,!--waitset", listen,
                "subscriber takes on Cyclone's receive thread, as ddsperf (default), or waits on "
@@ -184,7 +191,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     Node node({0, run, role});
-    if (role == "pub") return Publish(node, kind, seconds, qos, batch);
+    if (role == "pub") return Publish(node, kind, seconds, qos, batch, flush_every);
     if (kind == "chunk") return Subscribe<TrajectoryChunk>(node, kChunkTopic, seconds, ChunkBytes, qos, listen);
     return Subscribe<PolicyWeights>(node, kWeightsTopic, seconds, WeightsBytes, qos, listen);
   } catch (const std::exception& e) {

@@ -109,7 +109,16 @@ TEST(LearnerProcess, ResumeContinuesPolicyVersionAndCounters) {
   }
   ASSERT_EQ(second.min_version, v1 + 1) << c.Logs();
   EXPECT_EQ(second.updates_at_min_version, u1);
-  std::this_thread::sleep_for(2s);  // some more pretraining
+  // Some more pretraining: wait until the resumed learner reports updates beyond u1 (a fixed
+  // sleep was too short on a loaded machine).
+  dds::Reader<dds::LearnerStats> stats(node);
+  uint64_t resumed_updates = 0;
+  const auto deadline3 = std::chrono::steady_clock::now() + 60s;
+  while (resumed_updates <= u1 + 10 && std::chrono::steady_clock::now() < deadline3) {
+    stats.Wait(200ms);
+    stats.Take([&](const dds::LearnerStats& s) { resumed_updates = std::max<uint64_t>(resumed_updates, s.updates); });
+  }
+  ASSERT_GT(resumed_updates, u1) << c.Logs();
   ASSERT_EQ(c.Stop("learner-resumed"), 0) << c.Logs();
   const CheckpointReader r2 = CheckpointReader::ReadFrom(ckpt);
   EXPECT_EQ(r2.GetU64("learner.policy_version"), v1 + 2);  // the resume publication and the exit one
