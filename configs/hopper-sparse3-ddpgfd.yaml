@@ -14,7 +14,7 @@ demos:
 policy:
   hidden: [256, 256]
   activation: relu
-  normalise_observations: false
+  normalise_observations: true   # joint velocities reach ~10: BC from the demos needs it
 actor:
   envs: 8
   chunk_length: 32
@@ -50,7 +50,7 @@ learner:
   critic_l2: 1.0e-5          # λ2
   lambda_grad: 1.0           # λ3 in p = δ² + λ3|∇aQ|² + ε
   priority_epsilon: 1.0e-3   # ε
-  actor_lr: 1.0e-4
+  actor_lr: 3.0e-4
   critic_lr: 1.0e-3
   tau: 0.005
   critic: {hidden: [256, 256]}
@@ -58,7 +58,10 @@ learner:
   updates_per_env_step: 4    # checked against samples_per_insert / batch_size
   min_demo_fraction: 0.1
   pretrain: {steps: 5000, actor: true}
-  bc: {weight: 0.5, q_filter: true}
+  bc: {weight: 2.0, q_filter: true}
+  # Clipped double-Q and target smoothing: with plain DDPG critics the demo-only pretraining
+  # overestimated Q (critic loss 0.14 → 200 within 14k updates); with them it stays ~0.05.
+  td3: {twin_critics: true, target_noise: 0.2, noise_clip: 0.5, policy_delay: 2}
   publish_every: 100
   checkpoint: {every_s: 300}
 budget: {env_steps: 200000, wall_s: 3600}

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # DDPGfD vs DDPG on sparse Hopper (TYPE3 k=1) and sparse peg insertion, same seed and env-step budget (~40 min in all).
-# Usage: scripts/bench.sh ddpgfd [ENV_STEPS] [WALL_S_PER_RUN]   (defaults 30000 steps, 600 s a run)
+# Usage: scripts/bench.sh ddpgfd [ENV_STEPS] [WALL_S_PER_RUN] [UPDATES_PER_ENV_STEP]
+#        (defaults 30000 steps, 600 s a run, 1 update per env step; about 25-40 min in all)
 # Four runs, each the whole cluster (replay server, learner, one actor, evaluator, monitor) on
 # loopback DDS: hopper-sparse3 with demos (ddpgfd) and without (ddpg), peg-insertion with demos
 # and without. Each run stops at ENV_STEPS env steps or WALL_S_PER_RUN seconds. Writes
@@ -9,12 +10,15 @@
 #   RESULT ddpgfd hopper_sparse3_demos=.. hopper_sparse3_nodemos=.. peg_demos_success=.. peg_nodemos_success=.. learner_updates_per_s=..
 # (best evaluation round: mean dense return for Hopper, success rate for peg). Demonstration files
 # come from the shipped-demos issue (demos/hopper-sparse3.h5, demos/peg-insertion.h5); a run whose
-# file is missing is reported as nan. The replay ratio is not rate limited here (samples_per_insert
-# 0, see learner/README.md), and actors run at low CPU priority so the learner keeps its core.
+# file is missing is reported as nan. Every run holds the same replay ratio (the replay server's
+# rate limiter: samples_per_insert = UPDATES_PER_ENV_STEP × batch 256), so with and without
+# demonstrations see the same updates per env step; actors run at low CPU priority.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 steps=${1:-30000}
 wall=${2:-600}
+ratio=${3:-1}
+spi=$((ratio * 256))
 build=${BUILD_DIR:-build}
 cmake --build "$build" -j2 --target apprentice-learner apprentice-actor apprentice-replay-server apprentice-monitor >/dev/null
 bin=$build/bin
@@ -38,7 +42,8 @@ run() {
   local id="bench-ddpgfd-$name-$$" dir="$out/$name"
   rm -rf "$dir" "$out/$name.csv"; mkdir -p "$dir"
   local common=(--config "$config" --run "$id" --set "run.dir=$dir" --set run.seed=1
-                --set "replay.tables.prioritized.samples_per_insert=0" --set "replay.tables.uniform.samples_per_insert=0")
+                --set "replay.tables.prioritized.samples_per_insert=$spi" --set "replay.tables.uniform.samples_per_insert=$spi"
+                --set "learner.updates_per_env_step=$ratio")
   pids=()
   "$bin/apprentice-replay-server" "${common[@]}" >"$dir/replay.log" 2>&1 & pids+=($!)
   "$bin/apprentice-learner" "${common[@]}" >"$dir/learner.log" 2>&1 & pids+=($!)

@@ -13,8 +13,9 @@
 # Endpoint settings, like for like with ddsperf's defaults (ddsperf.c, Cyclone 0.10):
 #  - its publisher enables write batching (dds_write_set_batch(true)): writes are packed into
 #    full packets (about 3 chunks per sendmsg instead of 1). Our chunk writer uses the same
-#    Cyclone feature through QosOptions::write_batching and flushes at the end (--no-batch turns
-#    it off). Production chunk writers keep it off unless they opt in (core/dds/qos.h).
+#    Cyclone feature through QosOptions::write_batching and, like ddsperf, sends when packets
+#    fill (--flush-every 0; --no-batch turns batching off). The actor batches too but flushes
+#    once per env step (every K = 8 chunks), as the production figure below does.
 #  - its subscriber takes on Cyclone's receive thread (a DATA_AVAILABLE listener), not on a
 #    waitset in a thread of its own; ours uses Reader::Listen, the same thing (--waitset for the
 #    other way). ddsperf's own "sub waitset" mode reaches about half its default rate here.
@@ -68,8 +69,8 @@ ddsperf_rate() {
 echo "dds: ${seconds}s per measurement, $rounds alternating rounds, profile $CYCLONEDDS_URI"
 : >"$tmp/chunk" >"$tmp/chunk_prod" >"$tmp/chunk_plain" >"$tmp/perf4k" >"$tmp/weights" >"$tmp/perf300k"
 for ((i = 1; i <= rounds; i++)); do
-  ours chunk >>"$tmp/chunk"
-  ours chunk --waitset >>"$tmp/chunk_prod"
+  ours chunk --flush-every 0 >>"$tmp/chunk"
+  ours chunk --waitset --flush-every 8 >>"$tmp/chunk_prod"
   ours chunk --no-batch --waitset >>"$tmp/chunk_plain"
   ddsperf_rate 4k >>"$tmp/perf4k"
   ours weights >>"$tmp/weights"
