@@ -12,32 +12,13 @@
 #include "core/dds/reader.h"
 #include "learner/checkpoint_file.h"
 #include "tests/learner/cluster.h"
+#include "tests/learner/random_demos.h"
 
 namespace apprentice::learner {
 namespace {
 
 using namespace std::chrono_literals;
 using testing::Cluster;
-
-std::string WriteRandomDemos(const std::filesystem::path& dir) {
-  demos::DemoDataset d;
-  d.task = "inverted-pendulum";
-  d.obs_dim = 4;
-  d.act_dim = 1;
-  std::mt19937 rng(1);
-  std::normal_distribution<float> normal(0, 0.1f);
-  for (int i = 0; i < 400; ++i) {
-    for (int k = 0; k < 4; ++k) d.observations.push_back(normal(rng));
-    for (int k = 0; k < 4; ++k) d.next_observations.push_back(normal(rng));
-    d.actions.push_back(normal(rng));
-    d.rewards.push_back(1);
-    d.terminals.push_back(i % 100 == 99);
-    d.timeouts.push_back(0);
-  }
-  const std::string path = (dir / "demos.h5").string();
-  demos::WriteDataset(path, d);
-  return path;
-}
 
 std::string Config(const std::string& demos) {
   return "task: {name: inverted-pendulum}\nalgorithm: ddpgfd\npolicy: {hidden: [32, 32]}\n"
@@ -76,7 +57,7 @@ TEST(LearnerProcess, HelpAndConfigErrorsGiveTheirExitCodes) {
 TEST(LearnerProcess, ResumeContinuesPolicyVersionAndCounters) {
   Cluster c("learner-resume", "");
   c.Keep();
-  const std::string demos = WriteRandomDemos(c.dir());
+  const std::string demos = testing::WriteRandomDemos(c.dir(), 1);
   std::ofstream(c.config(), std::ios::app) << Config(demos);
   dds::Node node({0, c.run(), "test-observer"});
   dds::Reader<dds::PolicyWeights> weights(node);

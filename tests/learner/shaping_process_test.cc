@@ -20,6 +20,7 @@
 #include "core/nets/serialisation.h"
 #include "core/shaping/discriminator_model.h"
 #include "tests/learner/cluster.h"
+#include "tests/learner/random_demos.h"
 
 namespace apprentice::learner {
 namespace {
@@ -28,26 +29,6 @@ using namespace std::chrono_literals;
 using testing::Cluster;
 
 constexpr float kLambda1 = 0.5f;
-
-std::string WriteDemos(const std::filesystem::path& dir) {
-  demos::DemoDataset d;
-  d.task = "inverted-pendulum";
-  d.obs_dim = 4;
-  d.act_dim = 1;
-  std::mt19937 rng(3);
-  std::normal_distribution<float> normal(0, 0.1f);
-  for (int i = 0; i < 400; ++i) {
-    for (int k = 0; k < 4; ++k) d.observations.push_back(normal(rng));
-    for (int k = 0; k < 4; ++k) d.next_observations.push_back(normal(rng));
-    d.actions.push_back(normal(rng));
-    d.rewards.push_back(1);
-    d.terminals.push_back(i % 100 == 99);
-    d.timeouts.push_back(0);
-  }
-  const std::string path = (dir / "demos.h5").string();
-  demos::WriteDataset(path, d);
-  return path;
-}
 
 std::string Yaml(const std::string& demos) {
   return "task: {name: inverted-pendulum}\nalgorithm: ddpgfd\npolicy: {hidden: [32, 32]}\n"
@@ -129,7 +110,7 @@ double Softplus(double x) { return std::log1p(std::exp(x)); }
 
 TEST(LearnerShapingProcess, FollowsDiscriminatorWeightsAndReportsTheVersionUsed) {
   Cluster c("learner-shaping", "");
-  const std::string demos = WriteDemos(c.dir());
+  const std::string demos = testing::WriteRandomDemos(c.dir(), 3);
   const std::string yaml = Yaml(demos);
   std::ofstream(c.config(), std::ios::app) << yaml;
   dds::Node node({0, c.run(), "test-observer"});
