@@ -46,7 +46,7 @@ learner:
   critic_l2: 1.0e-5
   lambda_grad: 1.0
   priority_epsilon: 1.0e-3
-  actor_lr: 1.0e-4
+  actor_lr: 3.0e-4
   critic_lr: 1.0e-3
   tau: 0.005
   critic: {hidden: [256, 256]}
@@ -55,6 +55,9 @@ learner:
   min_demo_fraction: 0.1
   pretrain: {steps: 5000, actor: true}
   bc: {weight: 1.0, q_filter: true}
+  # Clipped double-Q and target smoothing: with plain critics Q rose to ~23 without a single
+  # insertion (overestimation from the demo pretraining, as on Hopper).
+  td3: {twin_critics: true, target_noise: 0.2, noise_clip: 0.5, policy_delay: 2}
   publish_every: 100
   checkpoint: {every_s: 300}
 budget: {env_steps: 150000, wall_s: 3600}
