@@ -1,6 +1,7 @@
 #include "core/dds/node.h"
 
 #include <chrono>
+#include <cstdlib>
 
 #include "core/common/error.h"
 #include "core/dds/dds_error.h"
@@ -26,10 +27,19 @@ Node::Node(NodeOptions options) : options_(std::move(options)), incarnation_(sta
   Join(false);
 }
 
+const std::string& BulkDomainConfig() {
+  static const std::string config = [] {
+    const char* env = std::getenv("APPRENTICE_BULK_DDS_CONFIG");
+    return std::string(env != nullptr ? env : kDefaultBulkDomainConfig);
+  }();
+  return config;
+}
+
 Node::Membership& Node::Join(bool bulk) {
   Membership& m = bulk ? bulk_ : main_;
   if (m.participant) return m;
-  auto participant = std::make_unique<Participant>(options_.domain_id + (bulk ? 1 : 0));
+  auto participant = std::make_unique<Participant>(options_.domain_id + (bulk ? 1 : 0),
+                                                   bulk ? BulkDomainConfig() : std::string());
   QosPtr qos = MakePartitionQos(options_.run_id);
   m.publisher = CheckDds(dds_create_publisher(participant->handle(), qos.get(), nullptr),
                          "creating publisher for run " + options_.run_id);

@@ -21,8 +21,18 @@ bool EnsureDdsProfile() {
   return true;
 }
 
-Participant::Participant(uint32_t domain_id) : domain_id_(domain_id) {
+Participant::Participant(uint32_t domain_id, const std::string& domain_config)
+    : domain_id_(domain_id) {
   EnsureDdsProfile();
+  if (!domain_config.empty()) {
+    // Cyclone reads a comma-separated list of profiles and XML fragments, later ones winning.
+    // The domain entity is never deleted here: that would delete every participant in it.
+    const std::string config = std::string(std::getenv("CYCLONEDDS_URI")) + "," + domain_config;
+    const dds_entity_t domain = dds_create_domain(domain_id, config.c_str());
+    if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) {  // not_met: exists already
+      CheckDds(domain, "creating DDS domain " + std::to_string(domain_id));
+    }
+  }
   handle_ = CheckDds(dds_create_participant(domain_id, nullptr, nullptr),
                      "creating DDS participant on domain " + std::to_string(domain_id));
 }

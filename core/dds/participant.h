@@ -20,7 +20,9 @@ bool EnsureDdsProfile();
 // semantics), so it must outlive the readers and writers made from it. Move-only.
 class Participant {
  public:
-  explicit Participant(uint32_t domain_id);
+  // domain_config: Cyclone XML appended to this process's profile (CYCLONEDDS_URI) for this
+  // domain, when this process creates the domain first; "" = the profile as it is.
+  explicit Participant(uint32_t domain_id, const std::string& domain_config = "");
   ~Participant();
   Participant(Participant&& other) noexcept;
   Participant& operator=(Participant&& other) noexcept;

@@ -33,3 +33,9 @@ target_compile_definitions(learner_shaping_process_test PRIVATE
   APPRENTICE_LEARNER_BIN="$<TARGET_FILE:apprentice-learner>"
   APPRENTICE_REPLAY_BIN="$<TARGET_FILE:apprentice-replay-server>")
 add_dependencies(learner_shaping_process_test apprentice-learner apprentice-replay-server)
+apprentice_test(learner_backpressure_test SOURCES backpressure_test.cc
+  DEPS apprentice_learner LABELS integration TIMEOUT 120)
+target_compile_definitions(learner_backpressure_test PRIVATE
+  APPRENTICE_ACTOR_BIN="$<TARGET_FILE:apprentice-actor>"
+  APPRENTICE_REPLAY_BIN="$<TARGET_FILE:apprentice-replay-server>")
+add_dependencies(learner_backpressure_test apprentice-actor apprentice-replay-server)
