@@ -1,6 +1,6 @@
 # POfD with TRPO on sparse CartPole (TYPE2: +1 once the pole stayed up 200 steps), one
-# demonstration. Processes: apprentice-discriminator, apprentice-pofd-learner (or
-# apprentice-learner once it dispatches on-policy algorithms), apprentice-actor × N, evaluator.
+# demonstration. Processes: apprentice-discriminator, apprentice-learner,
+# apprentice-actor × N, evaluator (scripts/launch_cluster.sh starts them all).
 run: {name: cartpole-sparse2-pofd-trpo, seed: 1}
 dds: {domain: 0}
 task: {name: cartpole-sparse2}

@@ -3,4 +3,3 @@ apprentice_library(apprentice_learner_pofd
   SOURCES settings.cc rollout.cc agent.cc local_rollouts.cc iteration.cc chunk_collector.cc on_policy_learner.cc
   DEPS apprentice_discriminator apprentice_shaping apprentice_policy apprentice_demos apprentice_envs apprentice_nets
        apprentice_runtime apprentice_dds Threads::Threads)
-apprentice_executable(apprentice-pofd-learner SOURCES main.cc DEPS apprentice_learner_pofd CLI11::CLI11)

@@ -5,10 +5,10 @@ apprentice_test(pofd_unit_test SOURCES pofd_unit_test.cc DEPS apprentice_learner
 apprentice_test(pofd_learning_test SOURCES pofd_learning_test.cc DEPS apprentice_learner_pofd LABELS learning TIMEOUT 400)
 apprentice_test(pofd_process_test SOURCES pofd_process_test.cc DEPS apprentice_learner_pofd LABELS integration TIMEOUT 240)
 target_compile_definitions(pofd_process_test PRIVATE
-  APPRENTICE_POFD_LEARNER_BIN="$<TARGET_FILE:apprentice-pofd-learner>"
+  APPRENTICE_LEARNER_BIN="$<TARGET_FILE:apprentice-learner>"
   APPRENTICE_DISCRIMINATOR_BIN="$<TARGET_FILE:apprentice-discriminator>"
   APPRENTICE_ACTOR_BIN="$<TARGET_FILE:apprentice-actor>")
-add_dependencies(pofd_process_test apprentice-pofd-learner apprentice-discriminator apprentice-actor)
+add_dependencies(pofd_process_test apprentice-learner apprentice-discriminator apprentice-actor)
 
 # The benchmark behind scripts/bench.sh pofd (not a test: minutes per task).
 apprentice_executable(pofd_bench SOURCES pofd_bench.cc DEPS apprentice_learner_pofd apprentice_plot)

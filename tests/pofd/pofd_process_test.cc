@@ -1,4 +1,4 @@
-// The POfD cluster over loopback DDS: apprentice-discriminator + apprentice-pofd-learner +
+// The POfD cluster over loopback DDS: apprentice-discriminator + apprentice-learner +
 // apprentice-actor on sparse CartPole with one demonstration made here. The learner must take
 // the discriminator's weights (shaping on), and when the discriminator process is killed it must
 // go on training with the last weights, flagging the warning on LearnerStats.extra.
@@ -113,7 +113,7 @@ class PofdCluster : public ::testing::Test {
 
 TEST_F(PofdCluster, LearnerUsesDiscriminatorWeightsAndGoesOnWhenItDies) {
   ChildProcess& disc = Start("discriminator", APPRENTICE_DISCRIMINATOR_BIN);
-  ChildProcess& learner = Start("learner", APPRENTICE_POFD_LEARNER_BIN);
+  ChildProcess& learner = Start("learner", APPRENTICE_LEARNER_BIN);
   Start("actor-0", APPRENTICE_ACTOR_BIN);
 
   const Snapshot shaped = WaitFor(
