@@ -4,11 +4,28 @@
 #include "learner/ddpgfd/ddpgfd_learner.h"
 #include "learner/ddpgfd/settings.h"
 #include "learner/pofd/on_policy_learner.h"
+#include "learner/pofd/settings.h"
 
 namespace apprentice::learner {
 
 bool HasLearnerFor(const std::string& algorithm) {
   return ddpgfd::IsDdpgFamily(algorithm) || pofd::IsOnPolicyAlgorithm(algorithm);
+}
+
+LearnerPlan PlanLearner(const Config& config) {
+  LearnerPlan plan;
+  plan.algorithm = config.Get<std::string>("algorithm");
+  if (ddpgfd::IsDdpgFamily(plan.algorithm)) {
+    plan.needs_discriminator_process = ddpgfd::ReadDdpgfdSettings(config).shaping.uses_discriminator();
+  } else if (pofd::IsOnPolicyAlgorithm(plan.algorithm)) {
+    const pofd::OnPolicySettings s = pofd::ReadOnPolicySettings(config);
+    plan.needs_discriminator_process =
+        s.uses_discriminator() && s.discriminator == pofd::DiscriminatorSource::kTopic;
+  } else {
+    throw Error(ErrorCode::kConfig, config.source() + ": field 'algorithm': no learner for '" +
+                                        plan.algorithm + "' in this build");
+  }
+  return plan;
 }
 
 void RunLearner(dds::Node& node, const Config& config, const LearnerOptions& options) {

@@ -23,4 +23,15 @@ void RunLearner(dds::Node& node, const Config& config, const LearnerOptions& opt
 // Whether RunLearner has a learner for this algorithm.
 bool HasLearnerFor(const std::string& algorithm);
 
+// What a launcher must start beside this learner, read with the learner's own settings readers
+// (so a λ1 schedule that starts at 0, a --set override or an algorithm's default λ1 all count).
+struct LearnerPlan {
+  std::string algorithm;
+  // An apprentice-discriminator process must publish DiscriminatorWeights: POfD/GAIL, or any
+  // algorithm with learner.shaping λ1 > 0 at some point, unless learner.discriminator is local.
+  bool needs_discriminator_process = false;
+};
+// Throws Error(kConfig) naming the field, exactly as RunLearner would on the same config.
+LearnerPlan PlanLearner(const Config& config);
+
 }  // namespace apprentice::learner

@@ -2,6 +2,7 @@
 //   apprentice-replay-server --config configs/x.yaml [--resume] [--set replay.tables.prioritized.capacity=200000]
 // Checkpoints: every replay.checkpoint.every_s seconds, on SIGTERM/SIGINT, and on the
 // "checkpoint" control command; --resume restores replay.checkpoint.path at start.
+// Exit codes: 0 ok, 1 runtime failure, 2 usage or config error (bad demonstrations included).
 #include <unistd.h>
 
 #include <chrono>
@@ -9,13 +10,13 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
 
 #include "core/common/error.h"
-#include "core/common/logging.h"
 #include "core/common/signals.h"
 #include "core/dds/node.h"
 #include "core/runtime/control_listener.h"
-#include "core/runtime/process_options.h"
+#include "core/runtime/process_main.h"
 #include "replay_server/replay_service.h"
 
 using namespace apprentice;
@@ -26,10 +27,8 @@ int main(int argc, char** argv) {
   runtime::AddCommonOptions(app, common);
   bool resume = false;
   app.add_flag("--resume", resume, "restore replay.checkpoint.path before serving");
-  CLI11_PARSE(app, argc, argv);
-  try {
-    InitLogging("replay", common.log_level);
-    InstallTerminationHandlers();
+  if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
+  return runtime::RunGuarded("replay", common, [&] {
     const Config config = runtime::LoadConfig(common);
     replay::ReplayServiceConfig service_config = replay::ReplayServiceConfigFrom(config);
     dds::Node node({runtime::DomainId(config), runtime::RunName(config),
@@ -74,8 +73,5 @@ int main(int argc, char** argv) {
     service.Stop();
     service.WriteCheckpointNow();
     return 0;
-  } catch (const Error& e) {
-    spdlog::error("{}", e.what());
-    return ExitCodeFor(e.code());
-  }
+  });
 }

@@ -22,7 +22,7 @@
 #   --quiet                no live progress lines
 #   --no-setup             skip scripts/setup.sh (the build must exist)
 # Exit codes: 0 finished (budget reached or Ctrl-C, after a clean stop); 1 a component failed
-# to start or the run failed; 2 usage.
+# to start or the run failed; 2 usage or a config the learner rejects.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -78,27 +78,6 @@ get() {  # file section key default
   echo "$v"
 }
 
-# learner.shaping.lambda1 of a config (block or flow style; a --set override wins); 0 when absent.
-shaping_lambda1() {  # file
-  local v o
-  v=$(awk '
-    function flow(text,   m) {  # lambda1 of a "shaping: {...}" flow mapping in text
-      if (!match(text, /shaping:[ ]*\{[^}]*\}/)) return ""
-      m = substr(text, RSTART, RLENGTH)
-      if (!match(m, /[{,][ ]*lambda1:[ ]*[^,} ]+/)) return ""
-      m = substr(m, RSTART, RLENGTH); sub(/.*lambda1:[ ]*/, "", m); return m
-    }
-    { line = $0; sub(/[ ]*#.*/, "", line) }
-    line !~ /[^ ]/ { next }
-    line ~ /^[^ ]/ { top = line; sub(/:.*/, "", top); in_shaping = 0; if (top == "learner" && (f = flow(line)) != "") v = f; next }
-    top != "learner" { next }
-    in_shaping { match(line, /^ */); if (RLENGTH <= indent) in_shaping = 0; else if (line ~ /^ +lambda1:/) { sub(/^ +lambda1:[ ]*/, "", line); v = line } }
-    line ~ /^ +shaping:/ { if ((f = flow(line)) != "") v = f; match(line, /^ */); indent = RLENGTH; in_shaping = (line ~ /shaping:[ ]*$/) }
-    END { print v }' "$1")
-  for o in "${overrides[@]}"; do [[ "$o" == learner.shaping.lambda1=* ]] && v=${o#learner.shaping.lambda1=}; done
-  echo "${v:-0}"
-}
-
 if [ -n "$resume" ]; then
   [ -f "$resume/config.yaml" ] || { echo "launch_cluster.sh: $resume/config.yaml not found: nothing to resume" >&2; exit 2; }
   run_dir=$resume
@@ -115,14 +94,19 @@ else
   config=$run_dir/config.yaml
 fi
 mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
-algorithm=$(yaml_get "$config" algorithm ddpgfd)
-for o in "${overrides[@]}"; do [[ "$o" == algorithm=* ]] && algorithm=${o#algorithm=}; done
 [ -n "$steps" ] || steps=$(get "$config" budget env_steps 0)
 [ -n "$seconds" ] || seconds=$(get "$config" budget wall_s 0)
 common=(--config "$config" --set "run.name=$name" --set "run.dir=$run_dir")
 for o in "${overrides[@]}"; do common+=(--set "$o"); done
 resume_flag=()
 [ -n "$resume" ] && resume_flag=(--resume)
+# The learner reads the config with its own settings readers and says what must run beside it
+# (a discriminator for POfD/GAIL, or for DDPGfD with a λ1 > 0 anywhere in its schedule); a bad
+# config stops the launch here, before any process starts, with the field named.
+"$BIN/apprentice-learner" "${common[@]}" --plan --log-level warn >"$run_dir/logs/plan.log" 2>&1 || {
+  echo "launch_cluster.sh: the learner rejects the config:" >&2; cat "$run_dir/logs/plan.log" >&2; exit 2; }
+algorithm=$(sed -n 's/^algorithm=//p' "$run_dir/logs/plan.log")
+with_discriminator=$(sed -n 's/^discriminator=//p' "$run_dir/logs/plan.log")
 
 declare -A pids roles logs
 stopping=0
@@ -150,9 +134,12 @@ stop_all() {
   "$BIN/apprentice-ctl" --run "$name" stop --timeout 3 >/dev/null 2>&1 || true
   local deadline=$((SECONDS + 20))
   for key in "${!pids[@]}"; do
+    [ "$key" = monitor ] && continue  # it only watches: it stops once the others have
     while alive "$key" && [ $SECONDS -lt $deadline ]; do sleep 0.2; done
     alive "$key" && kill -TERM "${pids[$key]}" 2>/dev/null
   done
+  # one more row of the final stats, then the monitor goes too
+  [ -n "${pids[monitor]:-}" ] && alive monitor && { sleep 1.5; kill -TERM "${pids[monitor]}" 2>/dev/null; }
   deadline=$((SECONDS + 10))
   for key in "${!pids[@]}"; do
     while alive "$key" && [ $SECONDS -lt $deadline ]; do sleep 0.2; done
@@ -168,12 +155,6 @@ trap 'for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done' EXIT
 echo "apprentice: run '$name' ($algorithm) in $run_dir, $((actors_per_core * cores)) actors on $cores cores"
 start replay replay-server "$run_dir/logs/replay.log" "$BIN/apprentice-replay-server" "${common[@]}" --id replay "${resume_flag[@]}"
 check_started replay 1
-with_discriminator=0
-case "$algorithm" in
-  pofd-*|gail) with_discriminator=1 ;;
-  ddpgfd|ddpg|td3)  # POfD-shaped rewards: the learner follows the discriminator's weights
-    awk -v x="$(shaping_lambda1 "$config")" 'BEGIN { exit !(x + 0 > 0) }' && with_discriminator=1 ;;
-esac
 if [ "$with_discriminator" = 1 ]; then
   start discriminator discriminator "$run_dir/logs/discriminator.log" "$BIN/apprentice-discriminator" "${common[@]}" --id discriminator "${resume_flag[@]}"
   check_started discriminator 1

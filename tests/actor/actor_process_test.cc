@@ -151,9 +151,11 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
   int continued = 0, restarted = 0;
   for (const auto& c : got) {
     const size_t steps = c.flags.size();
-    for (size_t i = 0; i + 1 < steps; ++i)
-      if (c.flags[i] & (apprentice_msg_kStepTerminated | apprentice_msg_kStepTruncated))
+    for (size_t i = 0; i + 1 < steps; ++i) {
+      if (c.flags[i] & (apprentice_msg_kStepTerminated | apprentice_msg_kStepTruncated)) {
         EXPECT_TRUE(c.flags[i + 1] & apprentice_msg_kStepFirst);
+      }
+    }
     auto it = previous.find(c.env);
     if (it != previous.end()) {
       const ReceivedChunk& p = *it->second;

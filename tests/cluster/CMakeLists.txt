@@ -5,3 +5,7 @@ set_tests_properties(multihost_netns_test PROPERTIES TIMEOUT 200 SKIP_RETURN_COD
 add_test(NAME launcher_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launcher_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(launcher_test PROPERTIES TIMEOUT 300 LABELS integration
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+add_test(NAME process_cli_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/process_cli_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(process_cli_test PROPERTIES TIMEOUT 120 LABELS integration
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")

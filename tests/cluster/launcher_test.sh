@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The launcher starts a small cluster, restarts a killed actor, stops on its time budget with a
+# The launcher refuses a bad config before starting anything; it starts a small cluster, restarts a killed actor, stops on its time budget with a
 # clean shutdown (exit 0, a RESULT line, monitor rows) and leaves no stray processes.
 #   launcher_test.sh SOURCE_DIR
 set -uo pipefail
@@ -23,6 +23,13 @@ replay:
     uniform: {enabled: true, capacity: 20000, min_size_to_sample: 200, max_chunk_steps: 16}
 learner: {batch_size: 32, publish_every: 20, critic: {hidden: [32, 32]}}
 YAML
+# A config the learner rejects stops the launch before anything starts, with the field named.
+scripts/launch_cluster.sh --no-setup --config "$cfg" --set learner.shaping.lambda1=-1 --seconds 5 >"$log" 2>&1
+status=$?
+[ "$status" = 2 ] || fail "a negative lambda1 gave exit $status, not 2"
+grep -q "lambda1" "$log" || fail "the error does not name learner.shaping.lambda1"
+[ ! -e "runs/$name/logs/replay.log" ] || fail "a process started despite the bad config"
+rm -rf "runs/$name"
 scripts/launch_cluster.sh --no-setup --config "$cfg" --cores 1 --actors-per-core 2 --seconds 45 >"$log" 2>&1 &
 launcher=$!
 # Kill one actor once the cluster runs; the launcher must start it again.

@@ -1,8 +1,11 @@
-// A child process for integration tests: started with posix_spawn, waited for with a timeout,
-// killed (SIGKILL) if still running when the object dies, so a failing test leaves no strays.
+// A child process for integration tests: waited for with a timeout, killed (SIGKILL, with its
+// process group) if still running when the object dies, so a failing test leaves no strays. It
+// also dies with the test binary (PR_SET_PDEATHSIG): a test killed by ctest's timeout or by hand
+// leaves no server running. `/bin/sh -c CMD` children keep this because dash execs the last
+// command of -c in place; the process group covers shells that fork instead.
 #pragma once
 
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,11 +29,22 @@ class ChildProcess {
     std::vector<char*> argv;
     for (auto& a : argv_storage) argv.push_back(a.data());
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, program.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-      throw std::runtime_error("cannot start " + program);
+    const pid_t parent = getpid();
+    pid_ = fork();
+    if (pid_ < 0) throw std::runtime_error("cannot fork for " + program);
+    if (pid_ == 0) {
+      // Only async-signal-safe calls between fork and exec (the test binary has threads).
+      setpgid(0, 0);
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
+      execve(program.c_str(), argv.data(), environ);
+      _exit(127);  // exec failed: the exit code says so, as a shell's would
+    }
+    setpgid(pid_, pid_);  // also from this side, so the group exists before we might signal it
   }
   ~ChildProcess() {
     if (pid_ > 0 && !exit_code_) {
+      kill(-pid_, SIGKILL);
       kill(pid_, SIGKILL);
       waitpid(pid_, nullptr, 0);
     }

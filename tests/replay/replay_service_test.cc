@@ -148,8 +148,11 @@ TEST_F(ReplayServiceTest, ActorToLearnerRoundTrip) {
   dds::Borrow(up.priorities, prios);
   updates.Write(up);
   const auto deadline = std::chrono::steady_clock::now() + 5s;
+  // The malformed chunk may be taken after the good one answered the sample (another take on a
+  // loaded machine), so wait for its rejection too instead of assuming it came first.
   while (std::chrono::steady_clock::now() < deadline &&
-         service.table("prioritized")->Stats().invalid_priority_updates == 0) {
+         (service.table("prioritized")->Stats().invalid_priority_updates == 0 ||
+          service.dds_rejects().Total() == 0)) {
     std::this_thread::sleep_for(20ms);
   }
   const TableStats s = service.table("prioritized")->Stats();

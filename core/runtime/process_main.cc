@@ -1,0 +1,57 @@
+#include "core/runtime/process_main.h"
+
+#include <spdlog/spdlog.h>
+
+#include "core/common/error.h"
+#include "core/common/logging.h"
+#include "core/common/signals.h"
+#include "core/runtime/run_config_channel.h"
+
+namespace apprentice::runtime {
+
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // app.exit prints the help or the error
+  }
+  return std::nullopt;
+}
+
+int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body) {
+  try {
+    InitLogging(role, common.log_level);
+    InstallTerminationHandlers();
+    return body();
+  } catch (const Error& e) {
+    spdlog::error("{}", e.what());
+    return ExitCodeFor(e.code());
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
+
+JoinedRun JoinRun(const CommonOptions& common, const std::string& role,
+                  std::chrono::milliseconds config_timeout) {
+  JoinedRun run;
+  if (!common.config_path.empty()) {
+    run.config = LoadConfig(common);
+    run.node = std::make_unique<dds::Node>(
+        dds::NodeOptions{DomainId(run.config), RunName(run.config), SenderId(common, role)});
+    return run;
+  }
+  if (common.run_name.empty())
+    throw Error(ErrorCode::kConfig, "the " + role + " needs --config FILE, or --run NAME to read the run config topic");
+  run.node = std::make_unique<dds::Node>(
+      dds::NodeOptions{common.domain.value_or(0), common.run_name, SenderId(common, role)});
+  spdlog::info("waiting up to {:.0f} s for the run config of '{}'", config_timeout.count() / 1000.0,
+               common.run_name);
+  std::optional<Config> received = WaitForRunConfig(*run.node, config_timeout);
+  if (!received) throw Error(ErrorCode::kTimeout, "no run config for run '" + common.run_name + "' arrived");
+  run.config = std::move(*received);
+  ApplyCommandLine(common, run.config);
+  return run;
+}
+
+}  // namespace apprentice::runtime

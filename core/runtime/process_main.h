@@ -1,0 +1,43 @@
+// What the main() of every apprentice process does the same way: the command line's exit codes,
+// logging and signal handlers, the exit code of what the body throws, and joining a run either
+// from a config file or from the run config topic.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "core/common/config.h"
+#include "core/dds/node.h"
+#include "core/runtime/process_options.h"
+
+namespace apprentice::runtime {
+
+// Parses argv into app. nullopt: go on; otherwise the exit code to return at once (0 after
+// --help, 2 for every usage error, whatever CLI11's own code for it would be).
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv);
+
+// Starts logging as `role` at common.log_level, installs the SIGINT/SIGTERM handlers, runs body
+// and returns its exit code. What body throws is logged and mapped: apprentice::Error to
+// ExitCodeFor (2 for config, usage and data-file errors), anything else to 1.
+int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body);
+
+// A process's view of its run: the config and a DDS node on the run's partition.
+struct JoinedRun {
+  Config config;
+  std::unique_ptr<dds::Node> node;
+};
+
+// With --config: that file with the command line's overrides, and a node on its run. Without:
+// a node on --run's partition that waits up to config_timeout for the run config topic (so a
+// remote host needs only the run name and a DDS profile); the command line then applies on top.
+// Throws Error(kConfig) when neither --config nor --run is given, Error(kTimeout) when no run
+// config arrives.
+JoinedRun JoinRun(const CommonOptions& common, const std::string& role,
+                  std::chrono::milliseconds config_timeout);
+
+}  // namespace apprentice::runtime
