@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "core/common/error.h"
 #include "core/common/signals.h"
 #include "core/dds/sequence.h"
 
@@ -137,7 +138,31 @@ void Actor::PublishStats(bool final) {
   stats_episodes_ = 0;
 }
 
+void Actor::WaitForChunkReader() {
+  if (settings_.wait_for_replay_s <= 0) return;
+  const auto start = Clock::now();
+  const auto limit = std::chrono::duration<double>(settings_.wait_for_replay_s);
+  auto next_log = start + std::chrono::seconds(5);
+  while (chunk_writer_.MatchedReaders() < 1) {
+    if (ShouldStop()) return;
+    const auto now = Clock::now();
+    if (now - start >= limit) {
+      throw Error(ErrorCode::kTimeout,
+                  "no replay server took trajectory chunks within " +
+                      std::to_string(static_cast<int>(settings_.wait_for_replay_s)) +
+                      " s (actor.wait_for_replay_s); is it running, on this DDS domain and run?");
+    }
+    if (now >= next_log) {
+      spdlog::info("waiting for a replay server ({:.0f} s so far)",
+                   std::chrono::duration<double>(now - start).count());
+      next_log = now + std::chrono::seconds(10);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 void Actor::Run(uint64_t max_env_steps) {
+  WaitForChunkReader();
   const auto& spec = envs_.spec();
   const int k = envs_.size(), n = spec.obs_dim, m = spec.act_dim;
   envs_.Reset(settings_.seed * 1000003ULL + static_cast<uint64_t>(identity_.index));

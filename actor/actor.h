@@ -49,6 +49,9 @@ class Actor {
   uint64_t policy_version() const { return weights_.version(); }
 
  private:
+  // Chunks written before a replay server's reader matched would be lost while their steps
+  // count: wait for one (actor.wait_for_replay_s; Error(kTimeout) when none comes).
+  void WaitForChunkReader();
   void PublishChunk(int env);
   void PublishAllPartial();
   void PublishEpisode(int env, const envs::StepResult& last);

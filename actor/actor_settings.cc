@@ -42,6 +42,8 @@ ActorSettings ReadActorSettings(const Config& c) {
   if (!(s.publish_timeout_s > 0)) Bad(c, "actor.publish_timeout_s", "must be > 0");
   s.publish_backlog = c.Get<int>("actor.publish_backlog", s.publish_backlog);
   if (s.publish_backlog < 1) Bad(c, "actor.publish_backlog", "must be >= 1");
+  s.wait_for_replay_s = c.Get<double>("actor.wait_for_replay_s", s.wait_for_replay_s);
+  if (!(s.wait_for_replay_s >= 0)) Bad(c, "actor.wait_for_replay_s", "must be >= 0");
   s.stats_period_s = c.Get<double>("actor.stats_period_s", 1.0);
   if (!(s.stats_period_s > 0)) Bad(c, "actor.stats_period_s", "must be > 0");
   s.eval_episodes = c.Get<int>("evaluator.episodes", 5);

@@ -12,6 +12,8 @@
 //   actor.noise.ou_theta         [0.15]
 //   actor.publish_timeout_s      longest wait on flow control before a chunk is dropped [30]
 //   actor.publish_backlog        chunks the writer may hold unacknowledged before it blocks [16]
+//   actor.wait_for_replay_s      at start, longest wait for a trajectory reader (replay server)
+//                                before the actor gives up with exit 1; 0: start at once [60]
 //   actor.stats_period_s         [1]
 //   evaluator.episodes           episodes per evaluation round [5]
 //   evaluator.seed               seed of evaluation episode j is seed + j [12345]
@@ -41,6 +43,7 @@ struct ActorSettings {
   double ou_theta = 0.15;
   double publish_timeout_s = 30;
   int publish_backlog = 16;
+  double wait_for_replay_s = 60;
   double stats_period_s = 1;
   int eval_episodes = 5;
   uint64_t eval_seed = 12345;

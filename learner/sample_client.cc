@@ -65,7 +65,11 @@ SampleClient::SampleClient(dds::Node& node, SampleClientOptions options, SampleS
 SampleClient::~SampleClient() { Close(); }
 
 void SampleClient::Close() {
-  closed_ = true;
+  {
+    std::lock_guard lock(mu_);
+    closed_ = true;
+    if (loop_reader_ != nullptr) loop_reader_->Wake();
+  }
   cv_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
@@ -93,6 +97,7 @@ void SampleClient::Reconfigure(const SampleSpec& spec) {
   spec_ = spec;
   ++generation_;
   in_flight_.clear();  // their replies will be ignored
+  if (loop_reader_ != nullptr) loop_reader_->Wake();
   while (!ready_.empty()) {
     free_.push_back(std::move(ready_.front()));
     ready_.pop_front();
@@ -110,7 +115,7 @@ NextStatus SampleClient::Next(replay::SampleBatch* out, std::chrono::millisecond
     std::swap(*out, ready_.front());
     free_.push_back(std::move(ready_.front()));
     ready_.pop_front();
-    cv_.notify_all();  // a slot is free: the loop may send the next request
+    if (loop_reader_ != nullptr) loop_reader_->Wake();  // a slot is free: send the next request now
     return NextStatus::kOk;
   }
   if (!bad_request_.empty()) {
@@ -128,6 +133,17 @@ void SampleClient::Loop() {
   limits.act_dim = options_.act_dim;
   dds::Validator<dds::SampleReply> validator(node_.run_id(), limits, nullptr);
   const std::string me = node_.sender_id();
+  {
+    std::lock_guard lock(mu_);
+    loop_reader_ = &reader;
+  }
+  struct Unpublish {  // the reader dies with this scope: Next() must not wake it afterwards
+    SampleClient* self;
+    ~Unpublish() {
+      std::lock_guard lock(self->mu_);
+      self->loop_reader_ = nullptr;
+    }
+  } unpublish{this};
   while (!closed_) {
     // 1. Give up on requests whose replies are overdue; send requests for free slots.
     {

@@ -26,6 +26,7 @@
 #include <thread>
 
 #include "core/dds/node.h"
+#include "core/dds/reader.h"
 #include "replay_server/sample_batch.h"
 
 namespace apprentice::learner {
@@ -103,6 +104,9 @@ class SampleClient {
   double wait_s_ = 0;
   uint64_t next_request_id_ = 1;
   std::atomic<bool> closed_{false};
+  // The loop's reply reader while it runs (under mu_): a slot freed by Next() wakes the loop's
+  // wait so the next request goes out at once, not when the wait times out.
+  dds::Reader<dds::SampleReply>* loop_reader_ = nullptr;
   std::thread thread_;
 };
 

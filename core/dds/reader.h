@@ -99,17 +99,27 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  // True when samples are available; false after the timeout or once Close() was called.
+  // True when samples are available; false after the timeout, a Wake() or once Close() was called.
   bool Wait(std::chrono::milliseconds timeout) {
     if (closed_) return false;
     dds_attach_t triggered[2];
     const dds_return_t n =
         CheckDds(dds_waitset_wait(waitset_, triggered, 2, DDS_MSECS(timeout.count())),
                  std::string("waiting on ") + topic_name_);
-    for (dds_return_t i = 0; i < n; ++i)
-      if (triggered[i] == 0) return !closed_;
-    return false;
+    bool data = false;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (triggered[i] == 0) data = true;
+      if (triggered[i] == 1 && !closed_) {
+        bool woken = false;
+        dds_take_guardcondition(guard_, &woken);  // a Wake() is consumed by the wait it ended
+      }
+    }
+    return data && !closed_;
   }
+
+  // Ends a Wait() early from any thread (it returns false unless data came too), so a loop that
+  // waits for samples also reacts at once to work another thread hands it.
+  void Wake() { dds_set_guardcondition(guard_, true); }
 
   void Close() {
     closed_ = true;

@@ -1,5 +1,9 @@
 #include "core/runtime/process_main.h"
 
+#include <dlfcn.h>
+
+#include <cstdlib>
+
 #include <spdlog/spdlog.h>
 
 #include "core/common/error.h"
@@ -18,10 +22,29 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
+int LimitBlasThreads(int threads) {
+  using SetThreads = void (*)(int);
+  auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (set == nullptr) return 0;
+  set(threads);
+  return threads;
+}
+
+int BlasThreadsFor(int threads) {
+  if (threads > 0) return threads;
+  if (const char* env = std::getenv("OPENBLAS_NUM_THREADS")) {
+    const int n = std::atoi(env);
+    if (n > 0) return n;
+  }
+  return 1;
+}
+
 int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body) {
   try {
     InitLogging(role, common.log_level);
     InstallTerminationHandlers();
+    const int blas = LimitBlasThreads(BlasThreadsFor(common.blas_threads));
+    spdlog::debug("BLAS threads: {}", blas > 0 ? std::to_string(blas) : "not OpenBLAS, left as they are");
     return body();
   } catch (const Error& e) {
     spdlog::error("{}", e.what());

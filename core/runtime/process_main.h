@@ -21,7 +21,17 @@ namespace apprentice::runtime {
 // --help, 2 for every usage error, whatever CLI11's own code for it would be).
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv);
 
-// Starts logging as `role` at common.log_level, installs the SIGINT/SIGTERM handlers, runs body
+// Sets the BLAS library's thread count when it is OpenBLAS (looked up at run time, so any BLAS
+// links); returns the count set, or 0 when the library has no such call. Why 1 by default:
+// between calls OpenBLAS's worker threads spin on sched_yield, so with the small matrices of
+// these networks a second thread made no update faster and took a whole core from the actors and
+// the replay server (measured: the learner at 2 cores, 93 % of it in sched_yield).
+int LimitBlasThreads(int threads);
+// threads > 0, else $OPENBLAS_NUM_THREADS when set, else 1.
+int BlasThreadsFor(int threads);
+
+// Starts logging as `role` at common.log_level, installs the SIGINT/SIGTERM handlers, limits
+// BLAS threads (common.blas_threads, see LimitBlasThreads), runs body
 // and returns its exit code. What body throws is logged and mapped: apprentice::Error to
 // ExitCodeFor (2 for config, usage and data-file errors), anything else to 1.
 int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body);

@@ -13,6 +13,9 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
   app.add_option("--domain", options.domain, "DDS domain id; overrides dds.domain");
   app.add_option("--id", options.id, "this process's id within the run (default: role-pid)");
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn or error");
+  app.add_option("--blas-threads", options.blas_threads,
+                 "OpenBLAS threads (default: $OPENBLAS_NUM_THREADS, else 1: the run's processes share the cores)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 void ApplyCommandLine(const CommonOptions& options, Config& config) {

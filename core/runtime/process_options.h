@@ -19,9 +19,12 @@ struct CommonOptions {
   std::optional<uint32_t> domain;      // overrides dds.domain
   std::string id;                      // this process's sender id; default "<role>-<pid>"
   std::string log_level = "info";
+  // OpenBLAS threads of this process; 0: $OPENBLAS_NUM_THREADS when set, else 1 (see
+  // process_main.h: LimitBlasThreads).
+  int blas_threads = 0;
 };
 
-// Adds --config, --set, --run, --domain, --id and --log-level to app.
+// Adds --config, --set, --run, --domain, --id, --log-level and --blas-threads to app.
 void AddCommonOptions(CLI::App& app, CommonOptions& options);
 
 // The config file with overrides and --run/--domain applied. Throws Error(kConfig).

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Actor env steps/s with policy inference (Hopper, 256-256, K = 1, 8, 32) beside raw mj_step.
 # One actor process with a real policy forward pass per batched step and chunk publication
-# (no subscriber), against the raw MuJoCo rate of the same model and frame_skip measured in
-# the same run; then 1 vs 2 actor processes pinned to the 2 cores. Usage: bench.sh actor [STEPS]
+# (no subscriber: actor.wait_for_replay_s 0), against the raw MuJoCo rate of the same model and
+# frame_skip measured in the same run; then 1 vs 2 actor processes pinned to the 2 cores. Usage: bench.sh actor [STEPS]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 steps=${1:-60000}
@@ -17,7 +17,7 @@ run: {name: $run, seed: 1}
 task: {name: hopper}
 algorithm: ddpg
 policy: {hidden: [256, 256]}
-actor: {envs: $1, chunk_length: 32, initial: initial, noise: {type: gaussian, scale: 0.1}}
+actor: {envs: $1, chunk_length: 32, initial: initial, wait_for_replay_s: 0, noise: {type: gaussian, scale: 0.1}}
 YAML
   echo "$tmp/actor-$1.yaml"
 }

@@ -210,21 +210,64 @@ TEST(ActorProcessTest, EvaluationIsNoiseFreeAndReproducible) {
     expected.push_back(ret);
   }
 
+  uint64_t version = m.msg.version;
   for (int attempt = 0; attempt < 2; ++attempt) {  // two evaluator processes: same results
     ChildProcess evaluator(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--eval",
                                               "--id", "evaluator-" + std::to_string(attempt)});
+    // The evaluator may get the (transient-local) weights before its episode writer matched our
+    // reader and evaluate each version once: if a round went missing, publish the same
+    // parameters again as the next version. Every round of them must give the same returns.
+    std::map<uint64_t, std::vector<double>> rounds;
     std::vector<double> returns;
-    const auto deadline = std::chrono::steady_clock::now() + 30s;
-    while (returns.size() < 3 && std::chrono::steady_clock::now() < deadline)
-      if (episodes.Wait(100ms))
+    auto republish = std::chrono::steady_clock::now() + 8s;
+    const auto deadline = std::chrono::steady_clock::now() + 40s;
+    while (returns.size() < 3 && std::chrono::steady_clock::now() < deadline) {
+      if (episodes.Wait(100ms)) {
         episodes.Take([&](const dds::EpisodeResult& e) {
-          if (e.evaluation && e.policy_version == 1) returns.push_back(e.dense_return);
+          if (!e.evaluation || e.policy_version < 1) return;
+          auto& r = rounds[e.policy_version];
+          r.push_back(e.dense_return);
+          if (r.size() == 3 && returns.empty()) returns = r;
         });
+      }
+      if (returns.empty() && std::chrono::steady_clock::now() > republish) {
+        WeightsMessage again(p, ++version);
+        weights.Write(again.msg);
+        republish = std::chrono::steady_clock::now() + 8s;
+      }
+    }
     ASSERT_EQ(returns.size(), 3u);
     for (size_t j = 0; j < 3; ++j) EXPECT_DOUBLE_EQ(returns[j], expected[j]) << "episode " << j;
     evaluator.Signal(SIGTERM);
     EXPECT_EQ(evaluator.Wait(20s), 0);
   }
+}
+
+// Chunks written before a replay server is there would be lost while their steps count: the
+// actor waits for a trajectory reader, so the first chunk that arrives is its first (seq 1);
+// with none in actor.wait_for_replay_s it exits 1 (the launcher restarts it).
+TEST(ActorProcessTest, WaitsForAReplayServerBeforeStepping) {
+  Fixture f;
+  {
+    ChildProcess lonely(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--set",
+                                           "actor.wait_for_replay_s=1", "--id", "actor-lonely"});
+    EXPECT_EQ(lonely.Wait(30s), 1) << "an actor without a replay server should give up with exit 1";
+  }
+  ChildProcess actor(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--id", "actor-0"});
+  std::this_thread::sleep_for(1500ms);  // the actor is up and waiting (or still starting: the same)
+  dds::Node node({0, f.run, "fake-replay"});
+  dds::Reader<dds::TrajectoryChunk> chunks(node);
+  uint64_t first_seq = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (first_seq == 0 && std::chrono::steady_clock::now() < deadline) {
+    if (!chunks.Wait(100ms)) continue;
+    chunks.Take([&](const dds::TrajectoryChunk& c) {
+      if (first_seq == 0 || c.header.seq < first_seq) first_seq = c.header.seq;
+    });
+  }
+  EXPECT_EQ(first_seq, 1u) << "chunks were written before the reader matched (and lost)";
+  actor.Signal(SIGTERM);
+  EXPECT_EQ(actor.Wait(20s), 0);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ status=$?
 grep -q "lambda1" "$log" || fail "the error does not name learner.shaping.lambda1"
 [ ! -e "runs/$name/logs/replay.log" ] || fail "a process started despite the bad config"
 rm -rf "runs/$name"
-scripts/launch_cluster.sh --no-setup --config "$cfg" --cores 1 --actors-per-core 2 --seconds 45 >"$log" 2>&1 &
+scripts/launch_cluster.sh --no-setup --config "$cfg" --cores 1 --actors-per-core 2 --seconds 90 >"$log" 2>&1 &
 launcher=$!
 # Kill one actor once the cluster runs; the launcher must start it again.
 for _ in $(seq 60); do

@@ -21,9 +21,9 @@ using testing::ChildProcess;
 void SendStop(Node& node) {
   Writer<Control> stop(node, "apprentice_test_stop");
   auto c = testing::MakeControl(apprentice_msg_CONTROL_STOP);
-  stop.WaitForReaders(1, 5s);
+  EXPECT_TRUE(stop.WaitForReaders(1, 10s)) << "the peer's stop reader never matched";
   stop.Write(c);
-  stop.WaitForAcks(2s);
+  EXPECT_TRUE(stop.WaitForAcks(10s)) << "the peer did not acknowledge STOP";
 }
 
 TEST(DdsTwoProcessTest, ReceivesEveryTopicTypeFromPeer) {

@@ -71,6 +71,37 @@ TEST(DdsWrappersTest, CloseWakesAWaitingThread) {
   EXPECT_FALSE(reader.Wait(10s));  // closed readers return at once
 }
 
+// Wake() ends one wait early (the learner's sample loop relies on it to send the next request as
+// soon as a batch is taken); it is consumed by that wait, and data still reads as data.
+TEST(DdsWrappersTest, WakeEndsOneWaitAndIsConsumed) {
+  Node node({0, testing::UniqueRunId("wake"), "x"});
+  Reader<Control> reader(node);
+  Writer<Control> writer(node);
+  std::atomic<bool> returned{false};
+  const auto start = std::chrono::steady_clock::now();
+  std::thread waiter([&] {
+    EXPECT_FALSE(reader.Wait(30s));  // no data: false, as after a timeout
+    returned = true;
+  });
+  std::this_thread::sleep_for(50ms);
+  reader.Wake();
+  waiter.join();
+  EXPECT_TRUE(returned);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 20s);
+  const auto again = std::chrono::steady_clock::now();
+  EXPECT_FALSE(reader.Wait(200ms));  // the wake was used up: this one runs to its timeout
+  EXPECT_GE(std::chrono::steady_clock::now() - again, 190ms);
+  reader.Wake();
+  ASSERT_TRUE(writer.WaitForReaders(1, 5s));
+  Control stop = testing::MakeControl(apprentice_msg_CONTROL_STOP);
+  writer.Write(stop);
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  bool got = false;
+  while (!got && std::chrono::steady_clock::now() < deadline) got = reader.Wait(1s);
+  EXPECT_TRUE(got);
+  EXPECT_EQ(reader.Take([](const Control&) {}), 1u);
+}
+
 TEST(DdsWrappersTest, RunsAreIsolatedByPartition) {
   const std::string run_a = testing::UniqueRunId("run-a"), run_b = testing::UniqueRunId("run-b");
   Node a({0, run_a, "a"});

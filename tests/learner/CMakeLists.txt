@@ -5,14 +5,14 @@ apprentice_test(learner_checkpoint_test SOURCES checkpoint_test.cc DEPS apprenti
 apprentice_test(learner_sample_client_test SOURCES sample_client_test.cc
   DEPS apprentice_learner apprentice_replay_service LABELS integration TIMEOUT 90)
 apprentice_test(learner_cluster_dense_test SOURCES cluster_dense_test.cc
-  DEPS apprentice_learner apprentice_demos LABELS integration TIMEOUT 240)
+  DEPS apprentice_learner apprentice_demos LABELS integration TIMEOUT 330)
 target_compile_definitions(learner_cluster_dense_test PRIVATE
   APPRENTICE_LEARNER_BIN="$<TARGET_FILE:apprentice-learner>"
   APPRENTICE_ACTOR_BIN="$<TARGET_FILE:apprentice-actor>"
   APPRENTICE_REPLAY_BIN="$<TARGET_FILE:apprentice-replay-server>")
 add_dependencies(learner_cluster_dense_test apprentice-learner apprentice-actor apprentice-replay-server)
 apprentice_test(learner_cluster_sparse_test SOURCES cluster_sparse_test.cc
-  DEPS apprentice_learner apprentice_demos LABELS integration TIMEOUT 240)
+  DEPS apprentice_learner apprentice_demos LABELS integration TIMEOUT 300)
 target_compile_definitions(learner_cluster_sparse_test PRIVATE
   APPRENTICE_LEARNER_BIN="$<TARGET_FILE:apprentice-learner>"
   APPRENTICE_ACTOR_BIN="$<TARGET_FILE:apprentice-actor>"

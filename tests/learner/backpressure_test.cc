@@ -53,8 +53,9 @@ TEST(Backpressure, ARateLimitedReplayServerStopsTheActorWithinTheBacklog) {
     if (actor_steps > last_growth_steps) {
       last_growth_steps = actor_steps;
       last_growth = std::chrono::steady_clock::now();
-    } else if (actor_steps > 0 && std::chrono::steady_clock::now() - last_growth > 4s) {
-      break;  // blocked by flow control
+    } else if (actor_steps > 0 && replay_size + kChunk >= kMinSize + kErrorBuffer / kSpi &&
+               std::chrono::steady_clock::now() - last_growth > 4s) {
+      break;  // blocked by flow control (and the table holds what the limiter admits)
     }
   }
   ASSERT_GT(actor_steps, 0u) << c.Logs();

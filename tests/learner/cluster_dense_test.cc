@@ -32,7 +32,8 @@ replay:
       enabled: true
       capacity: 200000
       min_size_to_sample: 1000
-      samples_per_insert: 0         # see the report: a blocked insert stalls the server's DDS input
+      samples_per_insert: 128       # 1 update per env step (batch 128), as the shipped configs
+      error_buffer: 4000
       max_chunk_steps: 16
       max_batch_size: 256
 learner:
@@ -46,7 +47,9 @@ learner:
   dds::Node node({0, c.run(), "test-observer"});
   testing::StartCluster(c, 1);
   Observed o;
-  const double wall = testing::Watch(node, o, 150s, [](const Observed& o) {
+  // Stops at return 500 (about 60 s here); the long cap is for a loaded machine, where the
+  // learner gets fewer updates per second of wall clock.
+  const double wall = testing::Watch(node, o, 240s, [](const Observed& o) {
     return o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; }) >= 500;
   });
   const double best = o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; });

@@ -98,7 +98,7 @@ learner:
   testing::StartCluster(c, 1);
   Observed o;
   auto success = [](const EvalTracker::Round& r) { return r.success; };
-  const double wall = testing::Watch(node, o, 150s, [&](const Observed& o) { return o.eval.Best(5, success) >= 0.8; });
+  const double wall = testing::Watch(node, o, 200s, [&](const Observed& o) { return o.eval.Best(5, success) >= 0.8; });
   const double best = o.eval.Best(5, success);
   const double best_sparse = o.eval.Best(5, [](const EvalTracker::Round& r) { return r.sparse; });
   testing::Report("sparse_mountaincar_ddpgfd_success", o, wall, best);

@@ -10,6 +10,7 @@
 #include "core/demos/writer.h"
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
+#include "core/dds/sequence.h"
 #include "learner/checkpoint_file.h"
 #include "tests/learner/cluster.h"
 #include "tests/learner/random_demos.h"
@@ -34,8 +35,11 @@ struct Seen {
   uint64_t updates_at_min_version = 0;
 };
 
-void Collect(dds::Reader<dds::PolicyWeights>& r, Seen& s) {
+// from: only weights of this sender id (empty: any), so a late sample of the first learner is
+// never taken for the resumed one's.
+void Collect(dds::Reader<dds::PolicyWeights>& r, Seen& s, const std::string& from = "") {
   r.Take([&](const dds::PolicyWeights& w) {
+    if (!from.empty() && dds::GetString(w.header.sender_id) != from) return;
     s.max_version = std::max(s.max_version, w.version);
     if (w.version < s.min_version) {
       s.min_version = w.version;
@@ -86,7 +90,7 @@ TEST(LearnerProcess, ResumeContinuesPolicyVersionAndCounters) {
   const auto deadline2 = std::chrono::steady_clock::now() + 60s;
   while (second.max_version == 0 && std::chrono::steady_clock::now() < deadline2) {
     weights.Wait(200ms);
-    Collect(weights, second);
+    Collect(weights, second, "learner-resumed");
   }
   ASSERT_EQ(second.min_version, v1 + 1) << c.Logs();
   EXPECT_EQ(second.updates_at_min_version, u1);

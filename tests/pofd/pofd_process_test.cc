@@ -118,7 +118,9 @@ TEST_F(PofdCluster, LearnerUsesDiscriminatorWeightsAndGoesOnWhenItDies) {
 
   const Snapshot shaped = WaitFor(
       [](const Snapshot& s) {
-        return s.Extra("shaping_active") == 1 && s.discriminator_version >= 2 && s.updates >= 3;
+        // Not stale too: a loaded machine can leave 2 s (discriminator_stale_s) between versions.
+        return s.Extra("shaping_active") == 1 && s.discriminator_version >= 2 && s.updates >= 3 &&
+               s.Extra("discriminator_stale") == 0;
       },
       90s);
   ASSERT_EQ(shaped.Extra("shaping_active"), 1) << Logs();

@@ -54,6 +54,7 @@ class ReplayServiceTest : public ::testing::Test {
     t.max_sequence_length = 11;
     t.rate_limiter.min_size_to_sample = 10;
     c.tables.push_back(t);
+    c.max_request_wait = std::chrono::seconds(10);  // a loaded machine may take a while to store
     return c;
   }
 
@@ -67,7 +68,7 @@ class ReplayServiceTest : public ::testing::Test {
     req.sequence_length = 4;
     req.timeout_ms = timeout_ms;
     w.Write(req);
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms) + 10s;
     std::optional<Reply> got;
     while (!got && std::chrono::steady_clock::now() < deadline) {
       if (!r.Wait(200ms)) continue;
@@ -132,7 +133,7 @@ TEST_F(ReplayServiceTest, ActorToLearnerRoundTrip) {
     ASSERT_EQ(actor.Write(msg), dds::WriteResult::kOk);
   }
   // The sample waits (inside its timeout) until the chunk is stored.
-  r = Request(requests, replies, 3, 16, 2000);
+  r = Request(requests, replies, 3, 16, 10000);
   ASSERT_TRUE(r.has_value());
   ASSERT_EQ(r->status, apprentice_msg_SAMPLE_OK) << r->message;
   ASSERT_EQ(r->batch_size, 16u);

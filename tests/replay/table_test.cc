@@ -227,7 +227,11 @@ TEST(TableTest, SampleBlocksUntilEnoughInsertsThenReleases) {
     const Status s = table.Sample(Spec(2, 2, 0, 10s), &b);
     return std::make_pair(s, inserted.load());
   });
-  std::this_thread::sleep_for(50ms);
+  // Insert only once the sampler is waiting (its wait is counted when it starts), however late
+  // a loaded machine schedules it.
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (table.Stats().rate_limiter_waits < 2 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(1ms);
   auto chunk = MakeChunk(2, 1, 4, 0);
   inserted = true;
   ASSERT_EQ(table.Insert(chunk.view(), 100ms).status, Status::kOk);

@@ -27,8 +27,10 @@ TEST(MonitorTest, PrintsRowsFromALiveRun) {
   dds::Writer<dds::ActorStats> actor(node);
   dds::Writer<dds::EpisodeResult> episodes(node);
   apprentice::testing::ChildProcess monitor(
-      APPRENTICE_MONITOR, {"--run", run, "--plain", "--rows", "4", "--period", "0.5", "--csv", csv});
+      APPRENTICE_MONITOR, {"--run", run, "--plain", "--rows", "4", "--period", "1.5", "--csv", csv});
+  // Rows every 1.5 s: the last one (6 s) sees data even when discovery is slow on a loaded machine.
   ASSERT_TRUE(learner.WaitForReaders(1, 10s));
+  ASSERT_TRUE(actor.WaitForReaders(1, 10s));
   ASSERT_TRUE(episodes.WaitForReaders(1, 10s));
   std::optional<int> code;
   for (uint64_t i = 1; i < 200 && !code; ++i) {
