@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # DDPGfD vs DDPG on sparse Hopper (TYPE3 k=1) and sparse peg insertion, same seed and env-step budget (~40 min in all).
 # Usage: scripts/bench.sh ddpgfd [ENV_STEPS] [WALL_S_PER_RUN] [UPDATES_PER_ENV_STEP]
-#        (defaults 30000 steps, 600 s a run, 1 update per env step; about 25-40 min in all)
+#        (defaults 30000 steps, 600 s a run, 1 update per env step; about 15-40 min in all;
+#        SEED=N picks the seed of all four runs, default 1)
 # Four runs, each the whole cluster (replay server, learner, one actor, evaluator, monitor) on
 # loopback DDS: hopper-sparse3 with demos (ddpgfd) and without (ddpg), peg-insertion with demos
 # and without. Each run stops at ENV_STEPS env steps or WALL_S_PER_RUN seconds. Writes
@@ -19,11 +20,12 @@ steps=${1:-30000}
 wall=${2:-600}
 ratio=${3:-1}
 spi=$((ratio * 256))
+seed=${SEED:-1}  # SEED=2 scripts/bench.sh ddpgfd: the same four runs with another seed
 build=${BUILD_DIR:-build}
 cmake --build "$build" -j2 --target apprentice-learner apprentice-actor apprentice-replay-server apprentice-monitor >/dev/null
 bin=$build/bin
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/deploy/cyclonedds-loopback.xml}
-out=runs/bench-ddpgfd
+out=runs/bench-ddpgfd${SEED:+-seed$SEED}
 mkdir -p "$out"
 pids=()
 cleanup() { for p in "${pids[@]:-}"; do [ -n "$p" ] && kill "$p" 2>/dev/null || true; done; }
@@ -41,7 +43,7 @@ run() {
   fi
   local id="bench-ddpgfd-$name-$$" dir="$out/$name"
   rm -rf "$dir" "$out/$name.csv"; mkdir -p "$dir"
-  local common=(--config "$config" --run "$id" --set "run.dir=$dir" --set run.seed=1
+  local common=(--config "$config" --run "$id" --set "run.dir=$dir" --set "run.seed=$seed"
                 --set "replay.tables.prioritized.samples_per_insert=$spi" --set "replay.tables.uniform.samples_per_insert=$spi"
                 --set "learner.updates_per_env_step=$ratio")
   pids=()
