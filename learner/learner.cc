@@ -7,6 +7,15 @@
 #include "learner/pofd/settings.h"
 
 namespace apprentice::learner {
+namespace {
+
+Error UnknownAlgorithm(const Config& config, const std::string& algorithm) {
+  return Error(ErrorCode::kConfig, config.source() + ": field 'algorithm': no learner for '" + algorithm +
+                                       "' in this build (have: ddpgfd, ddpg, td3, pofd-ppo, pofd-trpo, "
+                                       "ppo, trpo, gail, bc)");
+}
+
+}  // namespace
 
 bool HasLearnerFor(const std::string& algorithm) {
   return ddpgfd::IsDdpgFamily(algorithm) || pofd::IsOnPolicyAlgorithm(algorithm);
@@ -22,8 +31,7 @@ LearnerPlan PlanLearner(const Config& config) {
     plan.needs_discriminator_process =
         s.uses_discriminator() && s.discriminator == pofd::DiscriminatorSource::kTopic;
   } else {
-    throw Error(ErrorCode::kConfig, config.source() + ": field 'algorithm': no learner for '" +
-                                        plan.algorithm + "' in this build");
+    throw UnknownAlgorithm(config, plan.algorithm);
   }
   return plan;
 }
@@ -35,8 +43,7 @@ void RunLearner(dds::Node& node, const Config& config, const LearnerOptions& opt
     pofd::RunOnPolicyLearner(node, config, options.resume);
     return;
   }
-  throw Error(ErrorCode::kConfig, config.source() + ": field 'algorithm': no learner for '" + algorithm +
-                                      "' in this build (have: ddpgfd, ddpg, td3)");
+  throw UnknownAlgorithm(config, algorithm);
 }
 
 }  // namespace apprentice::learner

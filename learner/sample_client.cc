@@ -137,13 +137,6 @@ void SampleClient::Loop() {
     std::lock_guard lock(mu_);
     loop_reader_ = &reader;
   }
-  struct Unpublish {  // the reader dies with this scope: Next() must not wake it afterwards
-    SampleClient* self;
-    ~Unpublish() {
-      std::lock_guard lock(self->mu_);
-      self->loop_reader_ = nullptr;
-    }
-  } unpublish{this};
   while (!closed_) {
     // 1. Give up on requests whose replies are overdue; send requests for free slots.
     {
@@ -242,6 +235,8 @@ void SampleClient::Loop() {
     });
     if (backoff) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
+  std::lock_guard lock(mu_);
+  loop_reader_ = nullptr;  // the reader dies with this scope: Next() must not wake it afterwards
 }
 
 }  // namespace apprentice::learner

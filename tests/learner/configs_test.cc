@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/envs/registry.h"
@@ -17,15 +18,23 @@
 namespace apprentice::learner {
 namespace {
 
-TEST(Configs, OffPolicyExperimentsAreConsistent) {
+// Every configs/*.yaml of the source tree (APPRENTICE_SOURCE_DIR).
+std::vector<std::filesystem::path> ShippedConfigs() {
   const char* root = std::getenv("APPRENTICE_SOURCE_DIR");
-  ASSERT_NE(root, nullptr);
+  EXPECT_NE(root, nullptr);
+  std::vector<std::filesystem::path> paths;
+  if (root == nullptr) return paths;
+  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(root) / "configs"))
+    if (entry.path().extension() == ".yaml") paths.push_back(entry.path());
+  return paths;
+}
+
+TEST(Configs, OffPolicyExperimentsAreConsistent) {
   int checked = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(root) / "configs")) {
-    if (entry.path().extension() != ".yaml") continue;
-    const Config config = Config::LoadFile(entry.path().string());
+  for (const auto& path : ShippedConfigs()) {
+    const Config config = Config::LoadFile(path.string());
     if (!ddpgfd::IsDdpgFamily(config.Get<std::string>("algorithm", ""))) continue;
-    SCOPED_TRACE(entry.path().string());
+    SCOPED_TRACE(path.string());
     const ddpgfd::DdpgfdSettings s = ddpgfd::ReadDdpgfdSettings(config);
     const envs::EnvSpec spec = envs::MakeEnv(config.Get<std::string>("task.name"), config.Section("task"))->spec();
     policy::ReadPolicyConfig(config, spec);
@@ -57,15 +66,12 @@ TEST(Configs, OffPolicyExperimentsAreConsistent) {
 // The launcher starts apprentice-discriminator exactly when PlanLearner says so: every shipped
 // config plans, POfD and GAIL configs need one, and the cases a YAML grep would miss count.
 TEST(Configs, PlanSaysWhenADiscriminatorProcessIsNeeded) {
-  const char* root = std::getenv("APPRENTICE_SOURCE_DIR");
-  ASSERT_NE(root, nullptr);
   int planned = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(root) / "configs")) {
-    if (entry.path().extension() != ".yaml") continue;
-    SCOPED_TRACE(entry.path().string());
-    const Config config = Config::LoadFile(entry.path().string());
+  for (const auto& path : ShippedConfigs()) {
+    SCOPED_TRACE(path.string());
+    const Config config = Config::LoadFile(path.string());
     const LearnerPlan plan = PlanLearner(config);
-    const std::string name = entry.path().filename().string();
+    const std::string name = path.filename().string();
     const bool pofd_or_gail = name.find("-pofd") != std::string::npos || name.find("-gail") != std::string::npos;
     EXPECT_EQ(plan.needs_discriminator_process, pofd_or_gail);
     ++planned;
