@@ -8,7 +8,10 @@
 #include <spdlog/spdlog.h>
 
 #include "actor/actor.h"
+#include "actor/actor_settings.h"
 #include "actor/evaluator.h"
+#include "core/envs/registry.h"
+#include "core/policy/policy_config.h"
 #include "core/runtime/process_main.h"
 
 using namespace apprentice;
@@ -31,7 +34,12 @@ int main(int argc, char** argv) {
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
 
   const std::string role = eval ? "evaluator" : "actor";
+  const runtime::ConfigReaders readers{{"actor", "evaluator"}, [](const Config& c) {
+                                         const actor::ActorSettings s = actor::ReadActorSettings(c);
+                                         policy::ReadPolicyConfig(c, envs::MakeEnv(s.task, s.task_config)->spec());
+                                       }};
   return runtime::RunGuarded(role, common, [&] {
+    if (auto code = runtime::AnswerConfigQuery(common, readers)) return *code;
     if (cpu >= 0) {
       cpu_set_t set;
       CPU_ZERO(&set);
@@ -40,6 +48,7 @@ int main(int argc, char** argv) {
     }
     runtime::JoinedRun run =
         runtime::JoinRun(common, role, std::chrono::milliseconds(static_cast<int64_t>(config_timeout * 1000)));
+    runtime::CheckProcessConfig(run.config, readers);
     if (eval) {
       actor::Evaluator evaluator(*run.node, run.config);
       evaluator.Run();

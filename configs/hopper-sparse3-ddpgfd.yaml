@@ -26,7 +26,6 @@ replay:
   act_dim: 3
   task: hopper-sparse3
   demos: demos/hopper-sparse3.h5     # the server loads them into the never-evicted region
-  insert_timeout_ms: 200
   max_request_wait_ms: 1000
   checkpoint: {every_s: 300}
   tables:

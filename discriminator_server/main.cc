@@ -8,6 +8,7 @@
 
 #include "core/runtime/process_main.h"
 #include "discriminator_server/server.h"
+#include "discriminator_server/settings.h"
 
 using namespace apprentice;
 
@@ -21,9 +22,13 @@ int main(int argc, char** argv) {
   app.add_option("--config-wait", config_wait_s,
                  "without --config: seconds to wait for the run config topic (needs --run)");
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
+  const runtime::ConfigReaders readers{
+      {"discriminator"}, [](const Config& c) { discriminator::ReadDiscriminatorSettings(c); }};
   return runtime::RunGuarded("discriminator", common, [&] {
+    if (auto code = runtime::AnswerConfigQuery(common, readers)) return *code;
     runtime::JoinedRun run = runtime::JoinRun(
         common, "discriminator", std::chrono::milliseconds(static_cast<int64_t>(config_wait_s * 1000)));
+    runtime::CheckProcessConfig(run.config, readers);
     discriminator::RunDiscriminatorServer(*run.node, run.config, options);
     return 0;
   });

@@ -6,9 +6,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/common/config.h"
 #include "core/dds/node.h"
+#include "core/runtime/config_check.h"
 
 namespace apprentice::learner {
 
@@ -30,8 +32,18 @@ struct LearnerPlan {
   // An apprentice-discriminator process must publish DiscriminatorWeights: POfD/GAIL, or any
   // algorithm with learner.shaping λ1 > 0 at some point, unless learner.discriminator is local.
   bool needs_discriminator_process = false;
+  runtime::SharedSettings shared;  // run.*, dds.*, demos.*, budget.* as every process reads them
+  // The sections the learner owns (it rejects their unread fields), and the keys of the other
+  // algorithm family's learner section (a key meant for it gets an error that says so).
+  std::vector<std::string> sections;
+  std::vector<runtime::ForeignKeys> foreign;
 };
-// Throws Error(kConfig) naming the field, exactly as RunLearner would on the same config.
+// Runs every settings reader the learner uses (shared settings, task, policy, the algorithm's
+// learner section) without rejecting unread fields. Throws Error(kConfig) naming the field,
+// exactly as RunLearner would on the same config.
 LearnerPlan PlanLearner(const Config& config);
+// PlanLearner, then rejects unknown sections and every unread field of the learner's sections
+// (Error(kConfig): the field, the file and the closest valid key).
+LearnerPlan CheckLearnerConfig(const Config& config);
 
 }  // namespace apprentice::learner

@@ -3,11 +3,13 @@
 // It also publishes the run config (so remote actors need only --run), learner stats each
 // second and checkpoints (<run.dir>/checkpoints/learner.ckpt) periodically, on SIGTERM/SIGINT,
 // on the "checkpoint" control command and at exit.
-// --plan checks the config and prints what must run beside it (the launcher uses it).
+// --plan checks the config (the shared sections and learner.*) and prints what must run beside
+// it and the run's budget (the launcher uses it); --describe-config prints the keys it reads.
 // Exit codes: 0 ok, 1 runtime failure, 2 usage or config error.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <iostream>
 
 #include "core/common/error.h"
 #include "core/runtime/process_main.h"
@@ -22,17 +24,20 @@ int main(int argc, char** argv) {
   learner::LearnerOptions options;
   app.add_flag("--resume", options.resume,
                "continue from learner.checkpoint.path (weights, optimisers, counters, policy version)");
-  bool plan = false;
-  app.add_flag("--plan", plan,
-               "check the config and print what a launcher must start beside this learner "
-               "(algorithm=..., discriminator=0|1), then exit");
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
   return runtime::RunGuarded("learner", common, [&] {
     if (common.config_path.empty()) throw Error(ErrorCode::kConfig, "the learner needs --config FILE");
     const Config config = runtime::LoadConfig(common);
-    if (plan) {
+    if (common.describe_config) {
       const learner::LearnerPlan p = learner::PlanLearner(config);
-      std::printf("algorithm=%s\ndiscriminator=%d\n", p.algorithm.c_str(), p.needs_discriminator_process ? 1 : 0);
+      std::cout << runtime::DescribeKeys(config.key_log(), p.sections);
+      return 0;
+    }
+    const learner::LearnerPlan p = learner::CheckLearnerConfig(config);
+    if (common.plan) {
+      std::printf("algorithm=%s\ndiscriminator=%d\nrun.name=%s\nbudget.env_steps=%llu\nbudget.wall_s=%g\n",
+                  p.algorithm.c_str(), p.needs_discriminator_process ? 1 : 0, p.shared.run_name.c_str(),
+                  static_cast<unsigned long long>(p.shared.budget_env_steps), p.shared.budget_wall_s);
       return 0;
     }
     dds::Node node({runtime::DomainId(config), runtime::RunName(config), runtime::SenderId(common, "learner")});

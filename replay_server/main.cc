@@ -28,8 +28,11 @@ int main(int argc, char** argv) {
   bool resume = false;
   app.add_flag("--resume", resume, "restore replay.checkpoint.path before serving");
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
+  const runtime::ConfigReaders readers{{"replay"}, [](const Config& c) { replay::ReplayServiceConfigFrom(c); }};
   return runtime::RunGuarded("replay", common, [&] {
+    if (auto code = runtime::AnswerConfigQuery(common, readers)) return *code;
     const Config config = runtime::LoadConfig(common);
+    runtime::CheckProcessConfig(config, readers);
     replay::ReplayServiceConfig service_config = replay::ReplayServiceConfigFrom(config);
     dds::Node node({runtime::DomainId(config), runtime::RunName(config),
                     runtime::SenderId(common, "replay")});

@@ -18,26 +18,36 @@ namespace {
 
 using std::chrono::milliseconds;
 
-TableOptions TableOptionsFrom(const Config& c, const std::string& name, uint32_t od, uint32_t ad) {
+// seed: the table's default sampling seed (derived from run.seed, so seeds vary replay too).
+TableOptions TableOptionsFrom(const Config& c, const std::string& name, uint32_t od, uint32_t ad,
+                              uint64_t seed) {
   TableOptions o;
   o.name = name;
   o.selector = name == "uniform" ? "uniform" : "prioritized";
   o.obs_dim = od;
   o.act_dim = ad;
-  o.capacity = c.Get<uint64_t>("capacity", o.capacity);
-  o.alpha = c.Get<double>("alpha", o.alpha);
-  o.beta0 = c.Get<double>("beta0", o.beta0);
-  o.beta_anneal_batches = c.Get<uint64_t>("beta_anneal_batches", o.beta_anneal_batches);
-  o.initial_priority = c.Get<double>("initial_priority", o.initial_priority);
-  o.demo_bonus = c.Get<double>("demo_bonus", o.demo_bonus);
-  o.max_chunk_steps = c.Get<uint32_t>("max_chunk_steps", o.max_chunk_steps);
-  o.max_batch_size = c.Get<uint32_t>("max_batch_size", o.max_batch_size);
-  o.max_sequence_length = c.Get<uint32_t>("max_sequence_length", o.max_sequence_length);
-  o.accept_evaluation_chunks = c.Get<bool>("accept_evaluation_chunks", false);
-  o.rate_limiter.samples_per_insert = c.Get<double>("samples_per_insert", 0.0);
-  o.rate_limiter.min_size_to_sample = c.Get<uint64_t>("min_size_to_sample", 1000);
-  o.rate_limiter.error_buffer = c.Get<double>("error_buffer", 0.0);
-  o.seed = c.Get<uint64_t>("seed", 1);
+  o.capacity = c.Get<uint64_t>("capacity", o.capacity, {"agent steps kept (FIFO eviction; demos extra)", 1});
+  o.alpha = c.Get<double>("alpha", o.alpha, {"PER exponent α (0: uniform)", 0, 1});
+  o.beta0 = c.Get<double>("beta0", o.beta0, {"importance-weight exponent β at the start (annealed to 1)", 0, 1});
+  o.beta_anneal_batches = c.Get<uint64_t>("beta_anneal_batches", o.beta_anneal_batches,
+                                          {"batches over which β rises linearly to 1"});
+  o.initial_priority = c.Get<double>("initial_priority", o.initial_priority,
+                                     {"priority of a new step before the learner updates it", 0});
+  o.demo_bonus = c.Get<double>("demo_bonus", o.demo_bonus, {"ε_D added to demonstration priorities", 0});
+  o.max_chunk_steps = c.Get<uint32_t>("max_chunk_steps", o.max_chunk_steps,
+                                      {"longest accepted trajectory chunk (steps)", 1});
+  o.max_batch_size = c.Get<uint32_t>("max_batch_size", o.max_batch_size, {"largest sample request (sequences)", 1});
+  o.max_sequence_length = c.Get<uint32_t>("max_sequence_length", o.max_sequence_length,
+                                          {"longest sampled sequence (n-step + 1 rows)", 1});
+  o.accept_evaluation_chunks =
+      c.Get<bool>("accept_evaluation_chunks", false, {"also store the evaluator's episodes"});
+  o.rate_limiter.samples_per_insert = c.Get<double>(
+      "samples_per_insert", 0.0, {"rate limiter: sampled sequences per inserted step (0: off)", 0});
+  o.rate_limiter.min_size_to_sample =
+      c.Get<uint64_t>("min_size_to_sample", 1000, {"agent steps stored before sampling starts"});
+  o.rate_limiter.error_buffer = c.Get<double>(
+      "error_buffer", 0.0, {"rate limiter slack in samples before inserts or samples wait", 0});
+  o.seed = c.Get<uint64_t>("seed", seed, {"sampling seed (default: derived from run.seed)"});
   return o;
 }
 
@@ -88,7 +98,7 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
   ReplayServiceConfig c;
   // Dimensions: the task's (task.name through the env registry) unless replay.obs_dim/act_dim
   // name them; both given and different is a config error (every chunk would be rejected).
-  const std::string task_name = config.Get<std::string>("task.name", "");
+  const std::string task_name = config.Get<std::string>("task.name", "", {"task (core/envs/registry.h)"});
   uint32_t task_obs = 0, task_act = 0;
   if (!task_name.empty()) {
     const std::unique_ptr<envs::Env> env = envs::MakeEnv(task_name, config.Section("task"));
@@ -103,7 +113,7 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
       }
       return from_task;
     }
-    const uint32_t v = r.Get<uint32_t>(key);
+    const uint32_t v = r.Get<uint32_t>(key, {"dimension of the stored vectors (default: the task's)", 1});
     if (from_task != 0 && v != from_task) {
       throw Error(ErrorCode::kConfig, config.source() + ": field 'replay." + key + "': " +
                                           std::to_string(v) + " disagrees with task '" +
@@ -113,38 +123,47 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
   };
   c.obs_dim = dim("obs_dim", task_obs);
   c.act_dim = dim("act_dim", task_act);
-  c.task = r.Get<std::string>("task", task_name);
+  c.task = r.Get<std::string>("task", task_name, {"task name the demonstrations must carry"});
   // Demonstrations: the run's demos.path, replay.demos overriding it.
-  c.demos_path = r.Get<std::string>("demos", config.Get<std::string>("demos.path", ""));
+  c.demos_path = r.Get<std::string>("demos", config.Get<std::string>("demos.path", ""),
+                                    {"demonstrations to seed the tables with (default: demos.path)"});
   // Checkpoint: <run.dir>/checkpoints/replay.ckpt (run.dir defaults to runs/<run.name>);
   // replay.checkpoint.path overrides it, and an explicit "" turns checkpoints off.
   if (r.Has("checkpoint.path")) {
-    c.checkpoint_path = r.Get<std::string>("checkpoint.path");
+    c.checkpoint_path = r.Get<std::string>("checkpoint.path", KeyDoc{"checkpoint file (\"\": none)"});
   } else {
     const std::string run_name = config.Get<std::string>("run.name", "");
     const std::string run_dir =
         config.Get<std::string>("run.dir", run_name.empty() ? "" : "runs/" + run_name);
     if (!run_dir.empty()) c.checkpoint_path = run_dir + "/checkpoints/replay.ckpt";
   }
-  c.max_request_wait = milliseconds(r.Get<int64_t>("max_request_wait_ms", 1000));
-  c.checkpoint_every_s = r.Get<double>("checkpoint.every_s", 300.0);
-  c.chunk_backlog = r.Get<int>("chunk_backlog", c.chunk_backlog);
-  if (c.chunk_backlog < 1) {
-    throw Error(ErrorCode::kConfig, config.source() + ": field 'replay.chunk_backlog': must be >= 1");
-  }
+  c.max_request_wait = milliseconds(
+      r.Get<int64_t>("max_request_wait_ms", 1000, {"cap on how long a sample request may wait", 1}));
+  c.checkpoint_every_s =
+      r.Get<double>("checkpoint.every_s", 300.0, {"seconds between checkpoints (<= 0: signal, command, exit only)"});
+  c.chunk_backlog = r.Get<int>("chunk_backlog", c.chunk_backlog,
+                               {"chunks the DDS reader holds while the rate limiter waits", 1});
+  const uint64_t run_seed = config.Get<uint64_t>("run.seed", 1);
   for (const char* name : {"prioritized", "uniform"}) {
     const std::string key = std::string("tables.") + name;
-    const bool enabled = r.Get<bool>(key + ".enabled", std::string(name) == "prioritized");
-    if (enabled) c.tables.push_back(TableOptionsFrom(r.Section(key), name, c.obs_dim, c.act_dim));
+    const bool enabled = r.Get<bool>(key + ".enabled", std::string(name) == "prioritized",
+                                     {"serve this table (prioritized is on by default)"});
+    // A disabled table's fields are still read (and checked), so disabling it keeps the config valid.
+    TableOptions table = TableOptionsFrom(r.Section(key), name, c.obs_dim, c.act_dim, run_seed ^ Fnv1a64(name));
+    if (enabled) c.tables.push_back(std::move(table));
   }
   const Config q = r.Section("tables.queue");
-  c.queue_enabled = q.Get<bool>("enabled", false);
+  c.queue_enabled = q.Get<bool>("enabled", false, {"FIFO queue of on-policy trajectories"});
   c.queue.obs_dim = c.obs_dim;
   c.queue.act_dim = c.act_dim;
-  c.queue.capacity = q.Get<uint64_t>("capacity", c.queue.capacity);
-  c.queue.max_chunk_steps = q.Get<uint32_t>("max_chunk_steps", c.queue.max_chunk_steps);
-  c.queue.max_batch_size = q.Get<uint32_t>("max_batch_size", c.queue.max_batch_size);
-  c.queue.max_sequence_length = q.Get<uint32_t>("max_sequence_length", c.queue.max_sequence_length);
+  {
+    c.queue.capacity = q.Get<uint64_t>("capacity", c.queue.capacity, {"steps the queue holds", 1});
+    c.queue.max_chunk_steps =
+        q.Get<uint32_t>("max_chunk_steps", c.queue.max_chunk_steps, {"longest accepted chunk (steps)", 1});
+    c.queue.max_batch_size = q.Get<uint32_t>("max_batch_size", c.queue.max_batch_size, {"largest request", 1});
+    c.queue.max_sequence_length =
+        q.Get<uint32_t>("max_sequence_length", c.queue.max_sequence_length, {"longest sequence", 1});
+  }
   return c;
 }
 

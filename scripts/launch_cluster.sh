@@ -22,13 +22,13 @@
 #   --quiet                no live progress lines
 #   --no-setup             skip scripts/setup.sh (the build must exist)
 # Exit codes: 0 finished (budget reached or Ctrl-C, after a clean stop); 1 a component failed
-# to start or the run failed; 2 usage or a config the learner rejects.
+# to start or the run failed; 2 usage or a config that a process rejects.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 DEFAULT_CONFIG=configs/default.yaml
 
-usage() { sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; }
 config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1
 overrides=()
 while [ $# -gt 0 ]; do
@@ -57,36 +57,46 @@ fi
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$ROOT/deploy/cyclonedds-loopback.xml}
 BIN=$ROOT/build/bin
 
-# A YAML scalar of the config (top-level "a.b" keys only; enough for run.name, budget.*).
-yaml_get() {  # file key default
-  awk -v key="$2" -v def="$3" '
-    BEGIN { split(key, k, "."); found = def }
-    /^[^ #][^:]*:/ { section = $1; sub(":", "", section); if (section == k[1] && length(k) == 1) { v = $0; sub(/^[^:]*:[ ]*/, "", v); sub(/[ ]*#.*/, "", v); found = v } }
-    /^[ ]+[^ #][^:]*:/ { if (section == k[1] && length(k) == 2) { s = $1; sub(":", "", s); if (s == k[2]) { v = $0; sub(/^[^:]*:[ ]*/, "", v); sub(/[ ]*#.*/, "", v); found = v } } }
-    END { print found }' "$1"
-}
-# "run: {name: x, seed: 1}" style flow mappings are read too.
-flow_get() {  # file section key default
-  local v
-  v=$(grep -E "^$2:[[:space:]]*\{" "$1" | sed -nE "s/.*[{,][[:space:]]*$3:[[:space:]]*([^,}]+).*/\1/p" | head -n1)
-  echo "${v:-$4}"
-}
-get() {  # file section key default
-  local v
-  v=$(flow_get "$1" "$2" "$3" "")
-  [ -n "$v" ] || v=$(yaml_get "$1" "$2.$3" "$4")
-  echo "$v"
-}
-
+# Every process checks the config with its own settings readers (`--plan`) before anything
+# starts: an unknown, misspelt or out-of-family field, or a value out of range, stops the launch
+# with exit 2 and the field named. The learner's plan also says what must run beside it (a
+# discriminator for POfD/GAIL, or for DDPGfD with a λ1 > 0 anywhere in its schedule) and
+# resolves run.name and budget.* through the same config code, so --set works for every key.
 if [ -n "$resume" ]; then
   [ -f "$resume/config.yaml" ] || { echo "launch_cluster.sh: $resume/config.yaml not found: nothing to resume" >&2; exit 2; }
-  run_dir=$resume
   config=$resume/config.yaml
-  name=$(cat "$resume/run_name" 2>/dev/null || get "$config" run name "")
+  [ -n "$name" ] || name=$(cat "$resume/run_name" 2>/dev/null)
 else
   [ -f "$config" ] || { echo "launch_cluster.sh: config file '$config' not found" >&2; exit 2; }
-  [ -n "$name" ] || name=$(get "$config" run name "")
-  [ -n "$name" ] || { echo "launch_cluster.sh: $config: field 'run.name' missing (or give --name)" >&2; exit 2; }
+fi
+plan_args=(--config "$config")
+[ -n "$name" ] && plan_args+=(--set "run.name=$name")
+for o in "${overrides[@]}"; do plan_args+=(--set "$o"); done
+plan_log=$(mktemp /tmp/apprentice-plan.XXXXXX)
+plan() {  # role binary [options]: the process checks the config or the launch stops
+  local role=$1 binary=$2; shift 2
+  echo "# $role" >>"$plan_log"
+  "$BIN/$binary" "${plan_args[@]}" "$@" --plan --log-level warn >>"$plan_log" 2>&1 || {
+    echo "launch_cluster.sh: the $role rejects the config:" >&2
+    sed -n '/^# '"$role"'$/,$p' "$plan_log" | tail -n +2 >&2
+    rm -f "$plan_log"
+    exit 2
+  }
+}
+plan_value() { sed -n "s/^$1=//p" "$plan_log" | head -n 1; }
+plan learner apprentice-learner
+algorithm=$(plan_value algorithm)
+with_discriminator=$(plan_value discriminator)
+[ -n "$name" ] || name=$(plan_value run.name)
+[ -n "$steps" ] || steps=$(plan_value budget.env_steps)
+[ -n "$seconds" ] || seconds=$(plan_value budget.wall_s)
+plan replay-server apprentice-replay-server
+plan actor apprentice-actor
+[ "$with_discriminator" = 1 ] && plan discriminator apprentice-discriminator
+
+if [ -n "$resume" ]; then
+  run_dir=$resume
+else
   run_dir=runs/$name
   mkdir -p "$run_dir"
   cp "$config" "$run_dir/config.yaml"
@@ -94,19 +104,11 @@ else
   config=$run_dir/config.yaml
 fi
 mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
-[ -n "$steps" ] || steps=$(get "$config" budget env_steps 0)
-[ -n "$seconds" ] || seconds=$(get "$config" budget wall_s 0)
+mv "$plan_log" "$run_dir/logs/plan.log"
 common=(--config "$config" --set "run.name=$name" --set "run.dir=$run_dir")
 for o in "${overrides[@]}"; do common+=(--set "$o"); done
 resume_flag=()
 [ -n "$resume" ] && resume_flag=(--resume)
-# The learner reads the config with its own settings readers and says what must run beside it
-# (a discriminator for POfD/GAIL, or for DDPGfD with a λ1 > 0 anywhere in its schedule); a bad
-# config stops the launch here, before any process starts, with the field named.
-"$BIN/apprentice-learner" "${common[@]}" --plan --log-level warn >"$run_dir/logs/plan.log" 2>&1 || {
-  echo "launch_cluster.sh: the learner rejects the config:" >&2; cat "$run_dir/logs/plan.log" >&2; exit 2; }
-algorithm=$(sed -n 's/^algorithm=//p' "$run_dir/logs/plan.log")
-with_discriminator=$(sed -n 's/^discriminator=//p' "$run_dir/logs/plan.log")
 
 declare -A pids roles logs
 stopping=0

@@ -18,11 +18,11 @@ Ant::Ant(const Config& config) : Ant(config, LoadTaskModel("ant", config)) {}
 Ant::Ant(const Config& config, LoadedModel model)
     : MujocoEnv(BoxSpec("ant", 105, 8, -1, 1, 1000), config, std::move(model), 5),
       torso_(lookup().Body("torso")),
-      ctrl_weight_(config.Get<double>("ctrl_cost_weight", 0.5)),
-      contact_weight_(config.Get<double>("contact_cost_weight", 5e-4)),
-      healthy_reward_(config.Get<double>("healthy_reward", 1.0)),
-      noise_(config.Get<double>("reset_noise_scale", 0.1)),
-      terminate_when_unhealthy_(config.Get<bool>("terminate_when_unhealthy", true)) {
+      ctrl_weight_(config.Get<double>("ctrl_cost_weight", 0.5, {"weight of the control cost"})),
+      contact_weight_(config.Get<double>("contact_cost_weight", 5e-4, {"weight of the contact cost"})),
+      healthy_reward_(config.Get<double>("healthy_reward", 1.0, {"reward per step while healthy"})),
+      noise_(config.Get<double>("reset_noise_scale", 0.1, {"scale of the initial-state noise"})),
+      terminate_when_unhealthy_(config.Get<bool>("terminate_when_unhealthy", true, {"end the episode when the body leaves its healthy range"})) {
   for (const char* name : kJoints) joints_.push_back(lookup().Joint(name));
   if (this->model()->nbody != kBodies + 1) {
     lookup().Fail("has " + std::to_string(this->model()->nbody - 1) +

@@ -10,7 +10,7 @@
 namespace apprentice::envs {
 
 EpisodicEnv::EpisodicEnv(EnvSpec spec, const Config& config) : spec_(std::move(spec)) {
-  spec_.max_episode_steps = config.Get<int>("max_episode_steps", spec_.max_episode_steps);
+  spec_.max_episode_steps = config.Get<int>("max_episode_steps", spec_.max_episode_steps, {"truncation limit (steps)", 1});
   if (spec_.max_episode_steps <= 0) {
     throw Error(ErrorCode::kConfig, config.source() + ": " + spec_.name +
                                         ": max_episode_steps must be positive, got " +

@@ -22,8 +22,8 @@ Humanoid::Humanoid(const Config& config, LoadedModel model, bool standup)
     : MujocoEnv(BoxSpec(standup ? "humanoid-standup" : "humanoid", 348, 17, -0.4f, 0.4f, 1000),
                 config, std::move(model), 5),
       standup_(standup),
-      noise_(config.Get<double>("reset_noise_scale", 1e-2)),
-      terminate_when_unhealthy_(config.Get<bool>("terminate_when_unhealthy", true)) {
+      noise_(config.Get<double>("reset_noise_scale", 1e-2, {"scale of the initial-state noise"})),
+      terminate_when_unhealthy_(config.Get<bool>("terminate_when_unhealthy", true, {"end the episode when the body leaves its healthy range"})) {
   for (const char* name : kJoints) joints_.push_back(lookup().Joint(name));
   if (this->model()->nbody != kBodies + 1) {
     lookup().Fail("has " + std::to_string(this->model()->nbody - 1) +

@@ -35,11 +35,11 @@ InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedM
       shaped_(shaped),
       tip_(lookup().Site("tool_tip")),
       goal_(lookup().Site("goal")),
-      tolerance_(config.Get<double>("success_tolerance", 0.01)),
-      max_step_(config.Get<double>("max_target_step", 0.03)),
-      joint_noise_(config.Get<double>("joint_noise", 0.02)),
-      goal_noise_(config.Get<double>("goal_noise", 0.02)),
-      terminate_on_success_(config.Get<bool>("terminate_on_success", true)) {
+      tolerance_(config.Get<double>("success_tolerance", 0.01, {"insertion succeeds within this distance (m)", 0})),
+      max_step_(config.Get<double>("max_target_step", 0.03, {"largest end-effector target step per action (m)", 0})),
+      joint_noise_(config.Get<double>("joint_noise", 0.02, {"initial joint noise (rad)", 0})),
+      goal_noise_(config.Get<double>("goal_noise", 0.02, {"goal position noise (m)", 0})),
+      terminate_on_success_(config.Get<bool>("terminate_on_success", true, {"end the episode at success"})) {
   const mjModel* m = this->model();
   for (int i = 0; i < kJoints; ++i) {
     joints_[i] = lookup().Joint(kJointNames[i]);

@@ -16,7 +16,7 @@ InvertedDoublePendulum::InvertedDoublePendulum(const Config& config, LoadedModel
       hinge_(lookup().Joint("hinge")),
       hinge2_(lookup().Joint("hinge2")),
       tip_(lookup().Site("tip")),
-      noise_(config.Get<double>("reset_noise_scale", 0.1)) {}
+      noise_(config.Get<double>("reset_noise_scale", 0.1, {"scale of the initial-state noise"})) {}
 
 std::unique_ptr<Env> InvertedDoublePendulum::Clone() const {
   return std::make_unique<InvertedDoublePendulum>(config(), loaded_model());

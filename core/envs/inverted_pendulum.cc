@@ -12,7 +12,7 @@ InvertedPendulum::InvertedPendulum(const Config& config, LoadedModel model)
     : MujocoEnv(BoxSpec("inverted-pendulum", 4, 1, -3, 3, 1000), config, std::move(model), 2),
       slider_(lookup().Joint("slider")),
       hinge_(lookup().Joint("hinge")),
-      noise_(config.Get<double>("reset_noise_scale", 0.01)) {}
+      noise_(config.Get<double>("reset_noise_scale", 0.01, {"scale of the initial-state noise"})) {}
 
 std::unique_ptr<Env> InvertedPendulum::Clone() const {
   return std::make_unique<InvertedPendulum>(config(), loaded_model());

@@ -13,7 +13,7 @@ MujocoEnv::MujocoEnv(EnvSpec spec, const Config& config, LoadedModel model, int 
       data_(mj_makeData(model_.model.get())),
       lookup_(model_.model.get(), spec.name, model_.label),
       config_(config),
-      frame_skip_(config.Get<int>("frame_skip", default_frame_skip)) {
+      frame_skip_(config.Get<int>("frame_skip", default_frame_skip, {"physics steps per env step", 1})) {
   if (data_ == nullptr) throw Error(ErrorCode::kModel, spec.name + ": mj_makeData failed");
   if (frame_skip_ <= 0) {
     throw Error(ErrorCode::kConfig,

@@ -54,7 +54,7 @@ LoadedModel LoadModelFromFile(const std::string& path) {
 }
 
 LoadedModel LoadTaskModel(std::string_view name, const Config& config) {
-  if (config.Has("model_path")) return LoadModelFromFile(config.Get<std::string>("model_path"));
+  if (config.Has("model_path")) return LoadModelFromFile(config.Get<std::string>("model_path", KeyDoc{"MJCF model file instead of the task's own"}));
   for (const EmbeddedModel& embedded : EmbeddedModels()) {
     if (embedded.name == name) {
       return LoadModelFromString(embedded.xml, "embedded:" + std::string(name) + ".xml");

@@ -9,10 +9,10 @@ PlanarLocomotionEnv::PlanarLocomotionEnv(EnvSpec spec, const Config& config, Loa
                                          int default_frame_skip, PlanarLocomotionOptions options)
     : MujocoEnv(std::move(spec), config, std::move(model), default_frame_skip),
       options_(std::move(options)),
-      terminate_when_unhealthy_(config.Get<bool>("terminate_when_unhealthy", true)) {
-  options_.ctrl_weight = config.Get<double>("ctrl_cost_weight", options_.ctrl_weight);
-  options_.healthy_reward = config.Get<double>("healthy_reward", options_.healthy_reward);
-  const double noise_scale = config.Get<double>("reset_noise_scale", -1.0);
+      terminate_when_unhealthy_(config.Get<bool>("terminate_when_unhealthy", true, {"end the episode when the body leaves its healthy range"})) {
+  options_.ctrl_weight = config.Get<double>("ctrl_cost_weight", options_.ctrl_weight, {"weight of the control cost"});
+  options_.healthy_reward = config.Get<double>("healthy_reward", options_.healthy_reward, {"reward per step while healthy"});
+  const double noise_scale = config.Get<double>("reset_noise_scale", -1.0, {"scale of the initial-state noise"});
   if (noise_scale >= 0.0) options_.qpos_noise = options_.qvel_noise = noise_scale;
   int obs_dim = -options_.excluded_positions;
   for (const std::string& name : options_.joints) {

@@ -3,12 +3,14 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
+#include <iostream>
 
 #include <spdlog/spdlog.h>
 
 #include "core/common/error.h"
 #include "core/common/logging.h"
 #include "core/common/signals.h"
+#include "core/runtime/config_check.h"
 #include "core/runtime/run_config_channel.h"
 
 namespace apprentice::runtime {
@@ -53,6 +55,26 @@ int RunGuarded(const std::string& role, const CommonOptions& common, const std::
     spdlog::error("{}", e.what());
     return 1;
   }
+}
+
+void CheckProcessConfig(const Config& config, const ConfigReaders& readers) {
+  readers.read(config);
+  RejectUnknownSections(config);
+  RejectUnreadKeys(config, readers.sections);
+}
+
+std::optional<int> AnswerConfigQuery(const CommonOptions& common, const ConfigReaders& readers) {
+  if (!common.plan && !common.describe_config) return std::nullopt;
+  if (common.config_path.empty()) throw Error(ErrorCode::kConfig, "--plan and --describe-config need --config FILE");
+  const Config config = LoadConfig(common);
+  if (common.describe_config) {
+    readers.read(config);
+    std::cout << DescribeKeys(config.key_log(), readers.sections);
+    return 0;
+  }
+  CheckProcessConfig(config, readers);
+  std::cout << "config=ok\n";
+  return 0;
 }
 
 JoinedRun JoinRun(const CommonOptions& common, const std::string& role,

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -35,6 +36,20 @@ int BlasThreadsFor(int threads);
 // and returns its exit code. What body throws is logged and mapped: apprentice::Error to
 // ExitCodeFor (2 for config, usage and data-file errors), anything else to 1.
 int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body);
+
+// A process's settings readers (everything it reads from the config at start) and the
+// sections it owns: CheckProcessConfig runs the readers and rejects every unread field of those
+// sections (Error(kConfig) naming the field, the file and the closest valid key).
+struct ConfigReaders {
+  std::vector<std::string> sections;
+  std::function<void(const Config&)> read;
+};
+void CheckProcessConfig(const Config& config, const ConfigReaders& readers);
+
+// --plan / --describe-config: nullopt when neither was given; otherwise loads --config, checks
+// it (plan: prints "config=ok" and exits 0) or prints the keys of the sections (describe), and
+// returns the exit code. Config errors throw, for RunGuarded to map to 2.
+std::optional<int> AnswerConfigQuery(const CommonOptions& common, const ConfigReaders& readers);
 
 // A process's view of its run: the config and a DDS node on the run's partition.
 struct JoinedRun {

@@ -16,6 +16,11 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
   app.add_option("--blas-threads", options.blas_threads,
                  "OpenBLAS threads (default: $OPENBLAS_NUM_THREADS, else 1: the run's processes share the cores)")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--plan", options.plan,
+               "check the config with every settings reader of this process (unknown or misspelt "
+               "fields are errors), print what it resolves, and exit");
+  app.add_flag("--describe-config", options.describe_config,
+               "print the config keys this process reads (type, default, range, meaning) and exit");
 }
 
 void ApplyCommandLine(const CommonOptions& options, Config& config) {

@@ -22,9 +22,15 @@ struct CommonOptions {
   // OpenBLAS threads of this process; 0: $OPENBLAS_NUM_THREADS when set, else 1 (see
   // process_main.h: LimitBlasThreads).
   int blas_threads = 0;
+  // --plan: run every settings reader of this process on the config, reject unknown fields
+  // (exit 2), print what was resolved, and exit without joining the run.
+  bool plan = false;
+  // --describe-config: print the keys this process reads (type, default, range, meaning).
+  bool describe_config = false;
 };
 
-// Adds --config, --set, --run, --domain, --id, --log-level and --blas-threads to app.
+// Adds --config, --set, --run, --domain, --id, --log-level, --blas-threads, --plan and
+// --describe-config to app.
 void AddCommonOptions(CLI::App& app, CommonOptions& options);
 
 // The config file with overrides and --run/--domain applied. Throws Error(kConfig).

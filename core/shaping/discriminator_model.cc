@@ -12,7 +12,7 @@ nets::DiscriminatorSpec ReadDiscriminatorSpec(const Config& config, const envs::
   nets::DiscriminatorSpec spec;
   spec.obs_dim = env.obs_dim;
   spec.act_dim = env.act_dim;
-  spec.hidden = config.Get<std::vector<int>>("discriminator.hidden", spec.hidden);
+  spec.hidden = config.Get<std::vector<int>>("discriminator.hidden", spec.hidden, {"D's MLP widths (POfD: 100 hidden units)"});
   if (spec.hidden.empty())
     throw Error(ErrorCode::kConfig,
                 config.source() + ": field 'discriminator.hidden': needs at least one layer");
@@ -22,7 +22,7 @@ nets::DiscriminatorSpec ReadDiscriminatorSpec(const Config& config, const envs::
                   config.source() + ": field 'discriminator.hidden': widths must be in 1..4096");
   try {
     spec.activation =
-        nets::ParseActivation(config.Get<std::string>("discriminator.activation", "tanh"));
+        nets::ParseActivation(config.Get<std::string>("discriminator.activation", "tanh", {"D's hidden activation"}));
   } catch (const Error& e) {
     throw Error(ErrorCode::kConfig,
                 config.source() + ": field 'discriminator.activation': " + e.what());

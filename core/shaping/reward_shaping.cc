@@ -55,8 +55,8 @@ const char* ScheduleKindName(ScheduleKind kind) {
 ShapingSettings ReadShapingSettings(const Config& l, float default_lambda1,
                                     float default_env_weight) {
   ShapingSettings s;
-  s.lambda1.initial = l.Get<float>("shaping.lambda1", default_lambda1);
-  const std::string kind = l.Get<std::string>("shaping.schedule", "constant");
+  s.lambda1.initial = l.Get<float>("shaping.lambda1", default_lambda1, {"λ1 of POfD: r' = w_env·r − λ1·log D(s,a) (pofd-*/gail default it)", 0});
+  const std::string kind = l.Get<std::string>("shaping.schedule", "constant", {"λ1 schedule over env steps: constant | linear | exponential"});
   if (kind == "constant") {
     s.lambda1.kind = ScheduleKind::kConstant;
   } else if (kind == "linear") {
@@ -66,9 +66,9 @@ ShapingSettings ReadShapingSettings(const Config& l, float default_lambda1,
   } else {
     Bad(l, "shaping.schedule", "'" + kind + "' is not one of constant, linear, exponential");
   }
-  s.lambda1.final_value = l.Get<float>("shaping.lambda1_final", s.lambda1.initial);
-  s.lambda1.steps = l.Get<uint64_t>("shaping.schedule_steps", 1000000);
-  s.env_weight = l.Get<float>("shaping.env_reward_weight", default_env_weight);
+  s.lambda1.final_value = l.Get<float>("shaping.lambda1_final", s.lambda1.initial, {"λ1 at the end of the schedule (default: lambda1)", 0});
+  s.lambda1.steps = l.Get<uint64_t>("shaping.schedule_steps", 1000000, {"env steps from lambda1 to lambda1_final"});
+  s.env_weight = l.Get<float>("shaping.env_reward_weight", default_env_weight, {"w_env: weight of the environment reward"});
   if (!(s.lambda1.initial >= 0.0f) || !std::isfinite(s.lambda1.initial))
     Bad(l, "shaping.lambda1", "must be finite and >= 0");
   if (!(s.lambda1.final_value >= 0.0f) || !std::isfinite(s.lambda1.final_value))

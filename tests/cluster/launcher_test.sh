@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The launcher refuses a bad config before starting anything; it starts a small cluster, restarts a killed actor, stops on its time budget with a
+# The launcher refuses a bad config before starting anything; it takes its budget from --set; it starts a small cluster, restarts a killed actor, stops on its time budget with a
 # clean shutdown (exit 0, a RESULT line, monitor rows) and leaves no stray processes.
 #   launcher_test.sh SOURCE_DIR
 set -uo pipefail
@@ -30,7 +30,8 @@ status=$?
 grep -q "lambda1" "$log" || fail "the error does not name learner.shaping.lambda1"
 [ ! -e "runs/$name/logs/replay.log" ] || fail "a process started despite the bad config"
 rm -rf "runs/$name"
-scripts/launch_cluster.sh --no-setup --config "$cfg" --cores 1 --actors-per-core 2 --seconds 90 >"$log" 2>&1 &
+# The budget comes through --set, read with the same config code as every other key.
+scripts/launch_cluster.sh --no-setup --config "$cfg" --cores 1 --actors-per-core 2 --set budget.wall_s=90 >"$log" 2>&1 &
 launcher=$!
 # Kill one actor once the cluster runs; the launcher must start it again.
 for _ in $(seq 60); do
@@ -46,6 +47,7 @@ status=$?
 [ "$status" = 0 ] || fail "launcher exited with $status"
 grep -q "actor 1 exited; restarting it" "$log" || fail "the killed actor was not restarted"
 grep -q "^RESULT launch run=$name" "$log" || fail "no RESULT line"
+grep -q "time budget reached" "$log" || fail "the run did not stop on budget.wall_s given with --set"
 rows=$(($(wc -l <"runs/$name/monitor.csv") - 1))
 [ "$rows" -ge 5 ] || fail "the monitor wrote $rows rows"
 sleep 1

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "core/common/error.h"
 
 namespace apprentice {
@@ -66,6 +68,60 @@ TEST(ConfigTest, HashChangesWithContent) {
   EXPECT_EQ(a.Hash(), b.Hash());
   b.ApplyOverride("replay.capacity=1");
   EXPECT_NE(a.Hash(), b.Hash());
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a config error";
+  return "";
+}
+
+TEST(ConfigTest, DeclaredRangesAreCheckedWithAClearMessage) {
+  Config c = Config::FromString("learner: {batch_size: -64, gamma: 1.5, lr: .nan, ok: 3}\n", "t.yaml");
+  const Config l = c.Section("learner");
+  // A negative count is named as such, not as "expected an integer".
+  EXPECT_NE(ErrorOf([&] { l.Get<uint32_t>("batch_size", 256u, {"batch", 1}); }).find("must be >= 0, got -64"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { l.Get<int>("batch_size", 256, {"batch", 1}); }).find("must be >= 1, got -64"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { l.Get<double>("gamma", 0.99, {"discount", 0, 1}); }).find("'learner.gamma': must be <= 1"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { l.Get<double>("lr", 1e-3); }).find("finite"), std::string::npos);
+  EXPECT_EQ(l.Get<int>("ok", 1, {"in range", 1, 3}), 3);
+  EXPECT_EQ(l.Get<int>("absent", 2, {"the default is not range-checked against the file", 1, 3}), 2);
+}
+
+TEST(ConfigTest, TheKeyLogRecordsWhatReadersAskedForAcrossSections) {
+  Config c = Config::FromString("a: {b: 1, c: {d: 2}}\ne: x\n", "t.yaml");
+  const Config a = c.Section("a");
+  a.Get<int>("b", 0, {"the b", 0, 9});
+  c.Has("e");
+  EXPECT_TRUE(c.key_log().WasRead("a.b"));
+  EXPECT_TRUE(c.key_log().WasRead("e"));
+  EXPECT_FALSE(c.key_log().WasRead("a.c.d"));
+  const std::vector<KeySpec> specs = c.key_log().Specs();
+  ASSERT_EQ(specs.size(), 1u);
+  EXPECT_EQ(specs[0].key, "a.b");
+  EXPECT_EQ(specs[0].default_value, "0");
+  EXPECT_EQ(specs[0].doc, "the b");
+  EXPECT_EQ(c.LeafKeys({"a"}), (std::vector<std::string>{"a.b", "a.c.d"}));
+  // A detached copy has a log of its own.
+  const Config d = c.Detached();
+  d.Get<int>("a.c.d");
+  EXPECT_TRUE(d.key_log().WasRead("a.c.d"));
+  EXPECT_FALSE(c.key_log().WasRead("a.c.d"));
+}
+
+TEST(ConfigTest, EditDistance) {
+  EXPECT_EQ(EditDistance("batch_szie", "batch_size"), 2u);
+  EXPECT_EQ(EditDistance("lamda1", "lambda1"), 1u);
+  EXPECT_EQ(EditDistance("", "abc"), 3u);
+  EXPECT_EQ(EditDistance("same", "same"), 0u);
 }
 
 }  // namespace

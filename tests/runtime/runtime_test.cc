@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <thread>
 
 #include "core/common/error.h"
 #include "core/dds/sequence.h"
 #include "core/dds/writer.h"
+#include "core/runtime/config_check.h"
 #include "core/runtime/control_listener.h"
 #include "core/runtime/process_options.h"
 #include "core/runtime/run_config_channel.h"
@@ -70,6 +72,57 @@ TEST(RunConfigChannelTest, LateJoinerReadsTheConfig) {
   EXPECT_DOUBLE_EQ(config->Get<double>("learner.lr"), 0.001);
   dds::Node elsewhere({0, run + "-other", "actor"});
   EXPECT_FALSE(WaitForRunConfig(elsewhere, 300ms));
+}
+
+std::string ConfigErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kConfig);
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a config error";
+  return "";
+}
+
+TEST(ConfigCheckTest, UnreadFieldsAreRejectedWithTheClosestKey) {
+  const Config c = Config::FromString(
+      "learner: {batch_size: 64, batch_szie: 32, lambda2: 0.1, shaping: {lamda1: 0.2}}\nactor: {envs: 2}\n",
+      "cfg.yaml");
+  const Config l = c.Section("learner");
+  l.Get<int>("batch_size", 256);
+  l.Get<float>("shaping.lambda1", 0.0f);
+  const std::string e = ConfigErrorOf([&] {
+    RejectUnreadKeys(c, {"learner"}, {{"the on-policy learners", {"learner.lambda2"}}});
+  });
+  EXPECT_NE(e.find("cfg.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown field 'learner.batch_szie' (did you mean 'learner.batch_size'?)"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown field 'learner.shaping.lamda1' (did you mean 'learner.shaping.lambda1'?)"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("'learner.lambda2' belongs to the on-policy learners"), std::string::npos) << e;
+  // Sections this process does not own are left to their readers.
+  EXPECT_EQ(e.find("actor.envs"), std::string::npos) << e;
+}
+
+TEST(ConfigCheckTest, EveryFieldReadPassesAndUnknownSectionsFail) {
+  const Config c = Config::FromString("run: {name: r, seed: 3}\nbudget: {env_steps: 10}\n", "cfg.yaml");
+  const SharedSettings s = ReadSharedSettings(c);
+  EXPECT_EQ(s.seed, 3u);
+  EXPECT_EQ(s.budget_env_steps, 10u);
+  EXPECT_NO_THROW(RejectUnreadKeys(c, {"run", "budget"}));
+  EXPECT_NO_THROW(RejectUnknownSections(c));
+  const Config bad = Config::FromString("run: {name: r}\nlearnr: {batch_size: 3}\n", "cfg.yaml");
+  EXPECT_NE(ConfigErrorOf([&] { RejectUnknownSections(bad); }).find("unknown section 'learnr' (did you mean 'learner'?)"),
+            std::string::npos);
+}
+
+TEST(ConfigCheckTest, DescribeListsDeclaredKeys) {
+  const Config c = Config::FromString("run: {name: r}\n", "cfg.yaml");
+  ReadSharedSettings(c);
+  const std::string table = DescribeKeys(c.key_log(), {"budget"});
+  EXPECT_NE(table.find("| `budget.env_steps` | non-negative integer | 0 |"), std::string::npos) << table;
+  EXPECT_EQ(table.find("run.name"), std::string::npos) << table;
 }
 
 }  // namespace
