@@ -173,7 +173,23 @@ void Actor::Run(uint64_t max_env_steps) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
-    if (weights_.Poll()) {
+    if (settings_.lockstep_steps > 0) {
+      // Lockstep: exactly lockstep_steps env steps with each version, then wait for the next
+      // (the on-policy learner's batch of that version). Which weights act on which step then
+      // no longer depends on timing, so a one-actor on-policy run repeats itself for a seed.
+      if (weights_.version() == 0 || lockstep_steps_done_ >= settings_.lockstep_steps) {
+        PublishAllPartial();
+        chunk_writer_.Flush();
+        const uint64_t acted = weights_.version();
+        if (weights_.Poll() && weights_.Apply() && weights_.version() > acted) {
+          lockstep_steps_done_ = 0;
+        } else {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          if (stats_ticker_.Due()) PublishStats(false);
+        }
+        continue;
+      }
+    } else if (weights_.Poll()) {
       // Chunks carry one behaviour version: close the ones the old weights produced first.
       PublishAllPartial();
       if (weights_.Apply()) spdlog::debug("acting with policy v{}", weights_.version());
@@ -189,6 +205,7 @@ void Actor::Run(uint64_t max_env_steps) {
     }
     envs_.Step(actions_);
     counters_.env_steps += static_cast<uint64_t>(k);
+    lockstep_steps_done_ += static_cast<uint64_t>(k);
     const auto results = envs_.results();
     const auto next = envs_.observations();
     const auto finals = envs_.final_observations();

@@ -79,6 +79,7 @@ class Actor {
   double stats_dense_sum_ = 0, stats_sparse_sum_ = 0;
   uint64_t stats_episodes_ = 0;
   ActorCounters counters_;
+  uint64_t lockstep_steps_done_ = 0;  // env steps acted with the current version (lockstep mode)
   runtime::RateMeter step_rate_;
   runtime::Ticker stats_ticker_;
   bool paused_ = false, stop_ = false;

@@ -41,6 +41,10 @@ ActorSettings ReadActorSettings(const Config& c) {
                                  {"chunks the writer may hold unacknowledged before it blocks", 1});
   s.wait_for_replay_s = c.Get<double>("actor.wait_for_replay_s", s.wait_for_replay_s,
                                       {"at start, longest wait for a replay server before exit 1 (s; 0: start at once)", 0});
+  s.lockstep_steps = c.Get<uint64_t>(
+      "actor.lockstep_steps", 0,
+      {"on-policy reproducibility: act this many steps per policy version, then wait for the next "
+       "(set it to learner.batch_steps, with max_policy_lag 0 and one actor; 0: off)"});
   s.stats_period_s = c.Get<double>("actor.stats_period_s", 1.0, {"ActorStats period (s)", 1e-3});
   s.eval_episodes = c.Get<int>("evaluator.episodes", 5, {"episodes per evaluation (deterministic policy)", 1});
   s.eval_seed = c.Get<uint64_t>("evaluator.seed", 12345, {"evaluation episode j is seeded with seed + j"});

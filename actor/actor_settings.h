@@ -27,6 +27,9 @@ struct ActorSettings {
   double ou_theta = 0.15;
   double publish_timeout_s = 30;
   int publish_backlog = 16;
+  // > 0: act exactly this many env steps (rounded up to a multiple of actor.envs) with each
+  // policy version, then wait for the next one (see Actor::Run).
+  uint64_t lockstep_steps = 0;
   double wait_for_replay_s = 60;
   double stats_period_s = 1;
   int eval_episodes = 5;
