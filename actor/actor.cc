@@ -180,8 +180,7 @@ void Actor::Run(uint64_t max_env_steps) {
       if (weights_.version() == 0 || lockstep_steps_done_ >= settings_.lockstep_steps) {
         PublishAllPartial();
         chunk_writer_.Flush();
-        const uint64_t acted = weights_.version();
-        if (weights_.Poll() && weights_.Apply() && weights_.version() > acted) {
+        if (weights_.Poll() && weights_.Apply()) {
           lockstep_steps_done_ = 0;
         } else {
           std::this_thread::sleep_for(std::chrono::milliseconds(1));

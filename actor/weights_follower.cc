@@ -22,8 +22,20 @@ WeightsFollower::WeightsFollower(dds::Node& node, policy::ActingPolicy& policy, 
 
 bool WeightsFollower::Poll() {
   reader_.TakeValid(validator_, [&](const dds::PolicyWeights& w) {
+    // Newer: a higher version of the same learner, or any version of a learner that restarted
+    // since (a newer incarnation resumes from its checkpoint, whose version may be lower than
+    // what the dead learner published last; its weights must still be adopted).
+    const uint64_t incarnation = w.header.incarnation;
+    const bool newer_learner = incarnation > std::max(incarnation_, pending_incarnation_);
+    const bool same_learner = incarnation == std::max(incarnation_, pending_incarnation_);
+    if (!newer_learner && !(same_learner && w.version > std::max(version_, pending_version_))) return;
+    if (newer_learner && incarnation_ != 0) {
+      spdlog::info("the learner restarted: following its weights from v{}", w.version);
+      newest_seen_ = 0;
+    }
     newest_seen_ = std::max(newest_seen_, w.version);
-    if (w.version <= std::max(version_, pending_version_)) return;
+    pending_ = true;
+    pending_incarnation_ = incarnation;
     pending_version_ = w.version;
     pending_layout_ = w.layout;
     pending_hash_ = w.layout_hash;
@@ -38,15 +50,17 @@ bool WeightsFollower::Poll() {
     rejected_logged_ = validator_.rejected();
     if (last) spdlog::warn("rejected policy weights: {} ({})", dds::RejectReasonName(last->reason), last->detail);
   }
-  return pending_version_ > version_;
+  return pending_;
 }
 
 bool WeightsFollower::Apply() {
-  if (pending_version_ <= version_) return false;
+  if (!pending_) return false;
+  pending_ = false;
   try {
     policy_.Load(pending_layout_, pending_hash_, pending_values_,
                  pending_stats_.mean.empty() ? nullptr : &pending_stats_);
     version_ = pending_version_;
+    incarnation_ = pending_incarnation_;
     ++loads_;
     return true;
   } catch (const Error& e) {
@@ -54,6 +68,7 @@ bool WeightsFollower::Apply() {
     if (rejects_ != nullptr) rejects_->Add(dds::RejectReason::kLayoutMismatch);
     spdlog::warn("ignoring policy weights v{}: {}", pending_version_, e.what());
     pending_version_ = version_;
+    pending_incarnation_ = incarnation_;
     return false;
   }
 }

@@ -1,6 +1,7 @@
 // Follows the policy weights topic in two phases, so a caller can finish work done with the old
 // weights first: Poll() (never blocks) stages the newest valid weights whose version is newer
-// than the one acting; Apply() loads them. Weights of another layout, or malformed ones, are
+// than the one acting, or whose learner restarted since (a newer incarnation: a resumed learner
+// may publish a lower version than its predecessor's last); Apply() loads them. Weights of another layout, or malformed ones, are
 // counted and ignored (the old weights keep acting).
 #pragma once
 
@@ -36,6 +37,8 @@ class WeightsFollower {
   uint64_t pending_hash_ = 0, pending_version_ = 0;
   std::vector<float> pending_values_;
   nets::NormaliserState pending_stats_;
+  bool pending_ = false;
+  uint64_t incarnation_ = 0, pending_incarnation_ = 0;  // the learner node's start time
   uint64_t version_ = 0, newest_seen_ = 0, loads_ = 0, rejected_ = 0, rejected_logged_ = 0;
 };
 

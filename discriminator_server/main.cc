@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     runtime::JoinedRun run = runtime::JoinRun(
         common, "discriminator", std::chrono::milliseconds(static_cast<int64_t>(config_wait_s * 1000)));
     runtime::CheckProcessConfig(run.config, readers);
+    options.allow_fresh = common.allow_fresh;
     discriminator::RunDiscriminatorServer(*run.node, run.config, options);
     return 0;
   });

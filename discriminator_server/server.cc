@@ -11,6 +11,7 @@
 #include "core/dds/reader.h"
 #include "core/dds/sequence.h"
 #include "core/dds/validation.h"
+#include "core/runtime/resume.h"
 #include "core/dds/writer.h"
 #include "core/demos/reader.h"
 #include "core/envs/registry.h"
@@ -45,7 +46,7 @@ class Server {
         settings_.task, env_.obs_dim, env_.act_dim, trainer_.expert_pairs(), settings_.demos_path,
         settings_.window_steps, settings_.updates_per_round, settings_.round_steps,
         settings_.batch_size, settings_.shaping.At(0).lambda1, settings_.shaping.env_weight);
-    if (options.resume) Resume();
+    if (options.resume) Resume(options.allow_fresh);
   }
 
   ServerCounters Run() {
@@ -196,12 +197,12 @@ class Server {
     last_checkpoint_ = Clock::now();
   }
 
-  void Resume() {
-    if (settings_.checkpoint_path.empty() || !std::filesystem::exists(settings_.checkpoint_path)) {
-      spdlog::warn("--resume: no checkpoint at '{}', starting fresh", settings_.checkpoint_path);
+  void Resume(bool allow_fresh) {
+    if (!runtime::ResumeFrom(settings_.checkpoint_path, "discriminator", allow_fresh, [&] {
+          version_ = LoadDiscriminatorCheckpoint(trainer_, settings_.checkpoint_path);
+        })) {
       return;
     }
-    version_ = LoadDiscriminatorCheckpoint(trainer_, settings_.checkpoint_path);
     spdlog::info("resumed discriminator v{} ({} updates) from {}", version_, trainer_.updates(),
                  settings_.checkpoint_path);
   }

@@ -25,7 +25,8 @@
 namespace apprentice::discriminator {
 
 struct ServerOptions {
-  bool resume = false;  // restore settings.checkpoint_path (absent: start fresh with a warning)
+  bool resume = false;       // restore settings.checkpoint_path (absent: exit 2, see allow_fresh)
+  bool allow_fresh = false;  // with resume: a missing checkpoint starts fresh instead
 };
 
 struct ServerCounters {

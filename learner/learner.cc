@@ -87,7 +87,7 @@ void RunLearner(dds::Node& node, const Config& config, const LearnerOptions& opt
   const std::string algorithm = config.Get<std::string>("algorithm");
   if (ddpgfd::IsDdpgFamily(algorithm)) return ddpgfd::RunDdpgfdLearner(node, config, options);
   if (pofd::IsOnPolicyAlgorithm(algorithm)) {
-    pofd::RunOnPolicyLearner(node, config, options.resume);
+    pofd::RunOnPolicyLearner(node, config, options.resume, options.allow_fresh);
     return;
   }
   throw UnknownAlgorithm(config, algorithm);

@@ -16,6 +16,7 @@ namespace apprentice::learner {
 
 struct LearnerOptions {
   bool resume = false;  // continue from the checkpoint (weights, optimisers, counters, version)
+  bool allow_fresh = false;  // with resume: a missing checkpoint starts fresh instead of exit 2
 };
 
 // Runs until SIGINT/SIGTERM, a STOP command or learner.max_updates; checkpoints on the way out.

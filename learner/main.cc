@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
                   static_cast<unsigned long long>(p.shared.budget_env_steps), p.shared.budget_wall_s);
       return 0;
     }
+    options.allow_fresh = common.allow_fresh;
     dds::Node node({runtime::DomainId(config), runtime::RunName(config), runtime::SenderId(common, "learner")});
     learner::RunLearner(node, config, options);
     return 0;

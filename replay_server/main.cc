@@ -17,6 +17,7 @@
 #include "core/dds/node.h"
 #include "core/runtime/control_listener.h"
 #include "core/runtime/process_main.h"
+#include "core/runtime/resume.h"
 #include "replay_server/replay_service.h"
 
 using namespace apprentice;
@@ -42,12 +43,8 @@ int main(int argc, char** argv) {
         throw Error(ErrorCode::kConfig, config.source() +
                                             ": field 'replay.checkpoint.path': required by --resume");
       }
-      if (std::filesystem::exists(service_config.checkpoint_path)) {
-        service.RestoreFrom(service_config.checkpoint_path);
-      } else {
-        spdlog::warn("--resume: no checkpoint at {} yet; starting empty",
-                     service_config.checkpoint_path);
-      }
+      runtime::ResumeFrom(service_config.checkpoint_path, "replay server", common.allow_fresh,
+                          [&] { service.RestoreFrom(service_config.checkpoint_path); });
     }
     runtime::ControlListener control(node, "replay");
     service.Start();

@@ -19,6 +19,9 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
   app.add_flag("--plan", options.plan,
                "check the config with every settings reader of this process (unknown or misspelt "
                "fields are errors), print what it resolves, and exit");
+  app.add_flag("--allow-fresh", options.allow_fresh,
+               "with --resume: start fresh (warning) when the checkpoint is missing or unreadable, "
+               "instead of exit 2");
   app.add_flag("--describe-config", options.describe_config,
                "print the config keys this process reads (type, default, range, meaning) and exit");
 }

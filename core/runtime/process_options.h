@@ -27,6 +27,9 @@ struct CommonOptions {
   bool plan = false;
   // --describe-config: print the keys this process reads (type, default, range, meaning).
   bool describe_config = false;
+  // With --resume: a missing (or unreadable) checkpoint starts this process fresh with a warning
+  // instead of exit 2 (core/runtime/resume.h).
+  bool allow_fresh = false;
 };
 
 // Adds --config, --set, --run, --domain, --id, --log-level, --blas-threads, --plan and

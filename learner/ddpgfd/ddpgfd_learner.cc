@@ -15,6 +15,7 @@
 #include "core/envs/registry.h"
 #include "core/policy/policy_config.h"
 #include "core/runtime/control_listener.h"
+#include "core/runtime/resume.h"
 #include "core/runtime/rate_meter.h"
 #include "core/runtime/run_config_channel.h"
 #include "core/shaping/discriminator_follower.h"
@@ -55,7 +56,7 @@ class DdpgfdLearner {
         priority_writer_(node),
         stats_ticker_(std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))) {
     if (settings_.shaping.uses_discriminator()) StartShaping(config);
-    if (options.resume) Resume();
+    if (options.resume) Resume(options.allow_fresh);
     const double spi = config.Get<double>("replay.tables." + settings_.table + ".samples_per_insert", 0.0);
     if (spi > 0) {
       const double ratio = spi / settings_.batch_size;
@@ -356,12 +357,12 @@ class DdpgfdLearner {
                  agent_.updates());
   }
 
-  void Resume() {
+  void Resume(bool allow_fresh) {
     const std::string& path = settings_.checkpoint_path;
-    if (!std::filesystem::exists(path)) {
-      spdlog::warn("--resume: no checkpoint at {} yet; starting fresh", path);
-      return;
-    }
+    runtime::ResumeFrom(path, "learner", allow_fresh, [&] { Restore(path); });
+  }
+
+  void Restore(const std::string& path) {
     const CheckpointReader r = CheckpointReader::ReadFrom(path);
     const std::string algorithm = r.GetString("learner.algorithm");
     if (algorithm != settings_.algorithm)

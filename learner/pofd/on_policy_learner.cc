@@ -16,6 +16,7 @@
 #include "core/nets/serialisation.h"
 #include "core/policy/policy_config.h"
 #include "core/runtime/control_listener.h"
+#include "core/runtime/resume.h"
 #include "core/runtime/rate_meter.h"
 #include "core/runtime/run_config_channel.h"
 #include "core/shaping/discriminator_follower.h"
@@ -34,7 +35,7 @@ constexpr uint32_t kFormat = 1;
 
 class Learner {
  public:
-  Learner(dds::Node& node, const Config& config, bool resume)
+  Learner(dds::Node& node, const Config& config, bool resume, bool allow_fresh)
       : node_(node),
         config_(config),
         settings_(ReadOnPolicySettings(config)),
@@ -75,7 +76,7 @@ class Learner {
         spec_.act_dim, settings_.batch_steps, settings_.max_policy_lag,
         settings_.shaping.At(0).lambda1, settings_.shaping.env_weight, settings_.lambda2,
         !settings_.uses_discriminator() ? "off" : (local_d_ ? "local" : "topic"));
-    if (resume) Resume();
+    if (resume) Resume(allow_fresh);
   }
 
   OnPolicyCounters Run() {
@@ -321,12 +322,12 @@ class Learner {
     }
   }
 
-  void Resume() {
+  void Resume(bool allow_fresh) {
     const std::string& path = settings_.checkpoint_path;
-    if (path.empty() || !std::filesystem::exists(path)) {
-      spdlog::warn("--resume: no checkpoint at '{}', starting fresh", path);
-      return;
-    }
+    runtime::ResumeFrom(path, "learner", allow_fresh, [&] { Restore(path); });
+  }
+
+  void Restore(const std::string& path) {
     const std::string payload = ReadChecksummedFile(path, kMagic, kFormat);
     PayloadReader r(payload, path);
     counters_.policy_version = r.Get<uint64_t>();
@@ -375,8 +376,9 @@ class Learner {
 
 }  // namespace
 
-OnPolicyCounters RunOnPolicyLearner(dds::Node& node, const Config& config, bool resume) {
-  Learner learner(node, config, resume);
+OnPolicyCounters RunOnPolicyLearner(dds::Node& node, const Config& config, bool resume,
+                                    bool allow_fresh) {
+  Learner learner(node, config, resume, allow_fresh);
   return learner.Run();
 }
 

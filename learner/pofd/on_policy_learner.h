@@ -22,6 +22,7 @@ struct OnPolicyCounters {
 // checkpoints on the way out. resume: continue from learner.checkpoint.path. Throws
 // apprentice::Error (kConfig for a bad config, kCorrupt for a bad checkpoint, kDataFile for bad
 // demonstrations).
-OnPolicyCounters RunOnPolicyLearner(dds::Node& node, const Config& config, bool resume);
+OnPolicyCounters RunOnPolicyLearner(dds::Node& node, const Config& config, bool resume,
+                                    bool allow_fresh = false);
 
 }  // namespace apprentice::learner::pofd
