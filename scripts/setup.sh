@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian package that apprentice's build, tests and benchmarks need, then
 # configures and builds into build/. Idempotent: a second run installs nothing and only
-# rebuilds what changed. Quiet on success; on failure it says which step failed.
+# rebuilds what changed. Prints one line per step (packages, configure, build progress every
+# 10 % or 30 s, total time); the full output goes to build/setup.log, and on failure the step
+# that failed and the end of that log are printed.
 #
 #   scripts/setup.sh            build dependencies + build
 #   scripts/setup.sh --bench    also the packages only the benchmarks use (PyTorch for comparisons)
@@ -28,12 +30,24 @@ for arg in "$@"; do
   case "$arg" in
     --bench) packages+=("${bench_packages[@]}") ;;
     --no-build) build=0 ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,/^[^#]/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown argument '$arg' (see --help)" >&2; exit 2 ;;
   esac
 done
 
-fail() { echo "setup.sh: $1 failed; see $2" >&2; tail -n 20 "$2" >&2; exit 1; }
+start=$SECONDS
+log=build/setup.log
+mkdir -p build
+: >"$log"
+say() { echo "setup.sh: $*"; }
+elapsed() { local s=$((SECONDS - start)); printf '%d:%02d' $((s / 60)) $((s % 60)); }
+fail() {  # step [extra lines to show first]
+  echo "setup.sh: $1 failed after $(elapsed); full log: $log" >&2
+  [ -z "${2:-}" ] || printf '%s\n' "$2" >&2
+  echo "--- last lines of $log:" >&2
+  tail -n 20 "$log" >&2
+  exit 1
+}
 
 missing=()
 for p in "${packages[@]}"; do
@@ -42,18 +56,68 @@ done
 if ((${#missing[@]})); then
   sudo=""
   [ "$(id -u)" = 0 ] || sudo="sudo"
-  log=$(mktemp /tmp/apprentice-apt.XXXXXX.log)
-  echo "setup.sh: installing ${#missing[@]} Debian packages: ${missing[*]}"
-  $sudo apt-get update >"$log" 2>&1 || fail "apt-get update" "$log"
+  say "packages: installing ${#missing[@]} of ${#packages[@]}: ${missing[*]}"
+  say "packages: apt-get update"
+  $sudo apt-get update >>"$log" 2>&1 || fail "apt-get update"
+  say "packages: apt-get install"
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}" \
-    >>"$log" 2>&1 || fail "apt-get install" "$log"
-  rm -f "$log"
+    >>"$log" 2>&1 || fail "apt-get install"
+  say "packages: installed ($(elapsed))"
+else
+  say "packages: all ${#packages[@]} installed"
 fi
 
-((build)) || exit 0
-log=build/setup.log
-mkdir -p build
-if [ ! -f build/CMakeCache.txt ]; then
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1 || fail "cmake configure" "$log"
+((build)) || { say "done in $(elapsed) (--no-build)"; exit 0; }
+if [ -f build/CMakeCache.txt ]; then
+  say "configure: build/ is configured"
+else
+  say "configure: cmake -S . -B build -DCMAKE_BUILD_TYPE=Release"
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >>"$log" 2>&1 || fail "cmake configure"
+  say "configure: done ($(elapsed))"
 fi
-cmake --build build -j2 >"$log" 2>&1 || { grep -E "error|Error" "$log" | head -n 30 >&2; fail "build" "$log"; }
+
+# Reads the build's output, appends it to the log and prints a progress line each time the
+# build passes a multiple of 10 % (Makefile "[ 42%]" or Ninja "[12/345]" lines) and at least
+# every 30 s. read -t returns early so the 30 s line comes even while one file compiles for
+# long; what it read of an unfinished line is kept for the next read.
+progress() {
+  local line partial="" pct=0 shown=-1 last=$SECONDS compiled=0 rc
+  while :; do
+    if IFS= read -r -t 5 line; then
+      line=$partial$line
+      partial=""
+    else
+      rc=$?
+      if ((rc > 128)); then  # timed out
+        partial+=$line
+      else
+        [ -z "$partial$line" ] || printf '%s\n' "$partial$line" >>"$log"
+        break
+      fi
+      line=""
+    fi
+    if [ -n "$line" ]; then
+      printf '%s\n' "$line" >>"$log"
+      if [[ $line =~ ^\[\ *([0-9]+)%\] ]]; then
+        ((BASH_REMATCH[1] > pct)) && pct=${BASH_REMATCH[1]}
+      elif [[ $line =~ ^\[([0-9]+)/([0-9]+)\] ]]; then
+        local p=$((100 * BASH_REMATCH[1] / BASH_REMATCH[2]))
+        ((p > pct)) && pct=$p
+      fi
+      [[ $line == *"Building "* || $line == *"Linking "* || $line == *"Generating "* ]] && compiled=$((compiled + 1))
+    fi
+    if ((compiled > 0 && (pct / 10 > shown / 10 || SECONDS - last >= 30))); then
+      say "build: $pct % ($(elapsed))"
+      shown=$pct
+      last=$SECONDS
+    fi
+  done
+  ((compiled > 0)) || say "build: up to date"
+}
+
+jobs=2
+say "build: cmake --build build -j$jobs"
+if ! cmake --build build -j"$jobs" 2>&1 | progress; then
+  fail "build" "$(grep -E "error|Error" "$log" | head -n 30)"
+fi
+say "done in $(elapsed) (log: $log)"
