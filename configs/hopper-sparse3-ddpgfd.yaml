@@ -1,6 +1,6 @@
 # DDPGfD on sparse Hopper (POfD TYPE3: +1 each time the torso passes the next 1-unit mark).
-# Demonstrations come from demos/hopper-sparse3.h5 (the shipped-demos issue). Run:
-#   scripts/launch_cluster.sh configs/hopper-sparse3-ddpgfd.yaml   (or start each process)
+# Demonstrations: demos/hopper-sparse3.h5 (noisy episodes of the dense-Hopper PPO expert). Run:
+#   scripts/launch_cluster.sh --config configs/hopper-sparse3-ddpgfd.yaml   (or start each process)
 run:
   name: hopper-sparse3-ddpgfd
   seed: 1

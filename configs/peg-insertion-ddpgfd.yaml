@@ -1,5 +1,5 @@
-# DDPGfD on the 7-DoF arm peg insertion (the DDPGfD paper's task): reward 1 on insertion only.
-# Demonstrations: demos/peg-insertion.h5 (scripted IK demonstrator, shipped-demos issue).
+# DDPGfD on the 7-DoF arm peg insertion (a task of Večerík et al. 2017): reward 1 on insertion only.
+# Demonstrations: demos/peg-insertion.h5 (scripted IK demonstrator, demos/README.md).
 run:
   name: peg-insertion-ddpgfd
   seed: 1

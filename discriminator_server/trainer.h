@@ -1,5 +1,5 @@
 // The discriminator's training, without DDS (the server, the learner's local mode and the tests
-// share it). POfD's D_w step (seeds/000_07d2c32213b377b3.txt, Algorithm 1): expert pairs from the
+// share it). POfD's D_w step (Kang et al. 2018, Algorithm 1): expert pairs from the
 // demonstrations labelled 1, policy pairs from a window of recent trajectories labelled 0,
 //   L = mean_E softplus(−l) + mean_π softplus(l) − β · mean H(σ(l)) (+ Adam weight decay),
 // all in logit space (nets::DiscriminatorLoss), on inputs normalised by a running normaliser of

@@ -32,11 +32,11 @@ inline constexpr uint32_t kMaxDomainId = 231;
 
 // Cyclone settings appended to the profile for the bulk domain only (this process's, when it
 // creates that domain). Why: flow control should stop an actor a few chunks after a
-// rate-limited replay server stops taking; with Cyclone's defaults the writer keeps up to 500 kB
-// unacknowledged (WhcHigh; now 128 kB, ~50 Hopper chunks: at 32 kB the chunk rate halved, at 128 kB it is ~0.9 of Cyclone's default) and the reader side acknowledges up to 256 samples into its delivery
-// queue (now 16) before they reach the reader, so an actor ran hundreds of chunks ahead and the
-// configured updates-per-env-step ratio did not hold. The environment variable
-// APPRENTICE_BULK_DDS_CONFIG replaces this text (e.g. to tune it for a LAN).
+// rate-limited replay server stops taking. With Cyclone's defaults the writer keeps up to 500 kB
+// unacknowledged (WhcHigh) and the reader side acknowledges up to 256 samples into its delivery
+// queue, so an actor would run hundreds of chunks ahead and the updates-per-env-step ratio would
+// not hold. Here: WhcHigh 128 kB (~50 Hopper chunks; 32 kB halves the chunk rate, 128 kB keeps
+// ~0.9 of it), delivery queue 16. APPRENTICE_BULK_DDS_CONFIG replaces this text (e.g. for a LAN).
 inline constexpr const char* kDefaultBulkDomainConfig =
     "<Internal><DeliveryQueueMaxSamples>16</DeliveryQueueMaxSamples>"
     "<Watermarks><WhcHigh>128kB</WhcHigh></Watermarks></Internal>";

@@ -3,7 +3,7 @@
 //
 // Why not loans: in Cyclone 0.10 returning a loan frees every taken sample's sequences and zeroes
 // the whole loan (max_take samples), and the next take allocates the sequences again. Taken one
-// or two at a time (as a consumer that keeps up does), that was the subscriber's largest cost
+// or two at a time (as a consumer that keeps up does), that is the subscriber's largest cost
 // (memset alone ~13% of its CPU at 4 KiB chunks). Taking into the reader's own samples, as
 // ddsperf does, lets Cyclone deserialise straight into sequence buffers it already allocated
 // (it grows them when a sample needs more). Each slot keeps its largest buffers until the

@@ -10,9 +10,9 @@ add_custom_command(
   COMMENT "Embedding core/envs/models/*.xml"
   VERBATIM)
 
-# Debian's mujoco::mujoco names /usr/include/libqhull_r/ (from libqhull-dev, not installed by
-# setup.sh), which makes generation fail; keep only the include paths that exist.
-# TODO(foundation): move this to cmake/Dependencies.cmake or install libqhull-dev.
+# Debian's mujoco::mujoco names /usr/include/libqhull_r/ (from libqhull-dev, which setup.sh
+# installs); where that folder is missing, generation fails, so keep only the include paths
+# that exist.
 get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
 set(_mujoco_existing "")
 foreach(dir IN LISTS _mujoco_includes)

@@ -24,8 +24,8 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv);
 // Sets the BLAS library's thread count when it is OpenBLAS (looked up at run time, so any BLAS
 // links); returns the count set, or 0 when the library has no such call. Why 1 by default:
 // between calls OpenBLAS's worker threads spin on sched_yield, so with the small matrices of
-// these networks a second thread made no update faster and took a whole core from the actors and
-// the replay server (measured: the learner at 2 cores, 93 % of it in sched_yield).
+// these networks a second thread makes no update faster and takes a whole core from the actors
+// and the replay server (measured: a 2-thread learner used 2 cores, 93 % of it in sched_yield).
 int LimitBlasThreads(int threads);
 // threads > 0, else $OPENBLAS_NUM_THREADS when set, else 1.
 int BlasThreadsFor(int threads);

@@ -1,4 +1,4 @@
-// POfD's reward rewriting (seeds/000_07d2c32213b377b3.txt, eq. 7 and Algorithm 1):
+// POfD's reward rewriting (Kang et al. 2018, eq. 7 and Algorithm 1):
 //   r'(s, a) = w_env · r(s, a) − λ1 · log D_w(s, a)
 // with w_env = 1 for POfD (0 for GAIL, whose reward is −log D_w alone) and λ1 = 0 for PPO/TRPO.
 //

@@ -43,7 +43,7 @@ struct DdpgfdSettings {
   uint64_t pretrain_steps = 0;        // updates on demo-only batches before training
   bool pretrain_actor = false;        // ... also updating the actor (else critic only)
   float bc_weight = 0.0f;             // λ_BC of the behaviour-cloning loss on demo samples
-  bool q_filter = true;               // BC only where Q(s, a_demo) > Q(s, π(s)) (Nair et al.)
+  bool q_filter = true;               // BC only where Q(s, a_demo) > Q(s, π(s)) (Nair et al. 2018)
   Td3Settings td3;
   float updates_per_env_step = 0;     // informational: checked against the replay's ratio
   uint64_t publish_every = 50;        // M: publish policy weights every M updates

@@ -10,8 +10,8 @@
 # clock) and curves_*.png, and ends with
 #   RESULT ddpgfd hopper_sparse3_demos=.. hopper_sparse3_nodemos=.. peg_demos_success=.. peg_nodemos_success=.. learner_updates_per_s=..
 # (best evaluation round: mean dense return for Hopper, success rate for peg). Demonstration files
-# come from the shipped-demos issue (demos/hopper-sparse3.h5, demos/peg-insertion.h5); a run whose
-# file is missing is reported as nan. Every run holds the same replay ratio (the replay server's
+# are the shipped ones (demos/hopper-sparse3.h5, demos/peg-insertion.h5; demos/README.md); a run
+# whose file is missing is reported as nan. Every run holds the same replay ratio (the replay server's
 # rate limiter: samples_per_insert = UPDATES_PER_ENV_STEP × batch 256), so with and without
 # demonstrations see the same updates per env step; actors run at low CPU priority.
 set -euo pipefail

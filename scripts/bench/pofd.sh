@@ -5,7 +5,7 @@
 # pofd-ppo, pofd-trpo, ppo and gail train on the sparse task from that same file, with the same
 # seed, batch and budget. final = mean greedy dense return (5 episodes each) of the last 5
 # evaluations. Curves: $OUT/<task>.csv and .png. The figures are compared with POfD's table
-# (../shared/FACTS.md); the budgets here are far below the paper's, and one seed only.
+# (Kang et al. 2018); the budgets here are far below the paper's, and one seed only.
 # Runtime on this 2-core host: about 16 min at the defaults (500k steps per method).
 # Usage: bench.sh pofd [STEPS] [EXPERT_STEPS] [OUT]
 set -euo pipefail
@@ -27,7 +27,7 @@ for task in hopper-sparse3 inverted-double-pendulum-sparse4; do
   done
 done
 echo
-echo "POfD's table (FACTS.md; 1-5M steps, returns measured on the dense reward):"
+echo "POfD's table (Kang et al. 2018; 1-5M steps, returns measured on the dense reward):"
 echo "  Hopper                  demonstration 793.86   expert 3571.38   POfD 3652.23 ± 263.62"
 echo "  InvertedDoublePendulum  demonstration 520.23   expert 8399.86   POfD 9116.08 ± 1290.74"
 echo "Here ($steps steps per method, one demonstration each):"

@@ -5,5 +5,5 @@ apprentice_test(envs_sparse_test SOURCES sparse_reward_test.cc model_errors_test
 apprentice_test(envs_batched_test SOURCES batched_env_test.cc DEPS apprentice_envs LABELS unit)
 apprentice_test(envs_insertion_test SOURCES insertion_test.cc DEPS apprentice_envs Eigen3::Eigen
   LABELS unit)
-# scripts/bench/envs.sh runs this (see the report in the commit history).
+# The benchmark behind scripts/bench.sh envs (not a test).
 apprentice_executable(envs_bench SOURCES envs_bench.cc DEPS apprentice_envs)

@@ -94,8 +94,8 @@ TEST(LearnerProcess, ResumeContinuesPolicyVersionAndCounters) {
   }
   ASSERT_EQ(second.min_version, v1 + 1) << c.Logs();
   EXPECT_EQ(second.updates_at_min_version, u1);
-  // Some more pretraining: wait until the resumed learner reports updates beyond u1 (a fixed
-  // sleep was too short on a loaded machine).
+  // Some more pretraining: wait until the resumed learner reports updates beyond u1 (how long
+  // that takes depends on the machine's load, so no fixed sleep).
   dds::Reader<dds::LearnerStats> stats(node);
   uint64_t resumed_updates = 0;
   const auto deadline3 = std::chrono::steady_clock::now() + 60s;
