@@ -1,7 +1,7 @@
 # The default job of scripts/launch_cluster.sh: DDPGfD on sparse InvertedPendulum (TYPE2: the only
 # reward is +1 once the pole has stayed up for 200 consecutive steps; a random policy lasts ~10
 # steps, so DDPG alone almost never sees a reward) with two imperfect scripted demonstrations
-# (demos/inverted-pendulum-sparse2.h5: 333 and 294 steps, dense returns 332 and 293 of 1000).
+# (demos/inverted-pendulum-sparse2.h5: 400 and 88 steps, dense returns 400 and 87 of 1000).
 # Evaluation reports the dense return (steps balanced, up to 1000).
 run:
   name: default
