@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Regenerates every shipped demonstration set under demos/ with the project's own tool
 # (apprentice-demos script: Ceres shooting MPC, Ceres IK insertion script, analytic classic
-# controllers), imperfect by action noise. Deterministic: same seeds, same files.
+# controllers), imperfect by action noise. Deterministic on one machine: same seeds, same files.
 #   scripts/make_demos.sh [BUILD_DIR] [TASK ...]     (default build dir: build; default: all)
 # Each command is also listed in demos/README.md. hopper-sparse3 is recorded from the shipped
 # dense-Hopper expert demos/experts/hopper-ppo.snap (trained by scripts/train_expert.sh hopper;
-# training a new one gives a different expert, recording from this one gives the same file).
+# training a new one gives a different expert, recording from this one gives the same episodes,
+# up to the last bits another CPU's BLAS kernel changes: tests/demos/demos_cli_test.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}

@@ -15,12 +15,21 @@ using internal::Handle;
   throw Error(ErrorCode::kIo, path + ": " + what);
 }
 
+// Dataset creation without modification times in the object headers, so the same data always
+// gives the same bytes (HDF5 records them by default).
+Handle UntimedDatasetCreation() {
+  Handle dcpl = internal::PropertyList(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_obj_track_times(dcpl.get(), false);
+  return dcpl;
+}
+
 void WriteFloat(hid_t file, const std::string& path, const char* name, const std::vector<float>& v,
                 size_t rows, size_t cols, bool two_d) {
   hsize_t dims[2] = {rows, cols};
   Handle space = internal::Space(H5Screate_simple(two_d ? 2 : 1, dims, nullptr));
+  Handle dcpl = UntimedDatasetCreation();
   Handle dset = internal::Dataset(H5Dcreate2(file, name, H5T_IEEE_F32LE, space.get(), H5P_DEFAULT,
-                                             H5P_DEFAULT, H5P_DEFAULT));
+                                             dcpl.get(), H5P_DEFAULT));
   if (!dset.valid() ||
       H5Dwrite(dset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
     IoFail(path, std::string("cannot write dataset '") + name + "'");
@@ -42,8 +51,9 @@ void WriteFlags(hid_t file, const std::string& path, const char* name,
   hsize_t dims[1] = {v.size()};
   Handle space = internal::Space(H5Screate_simple(1, dims, nullptr));
   Handle type = BoolType();
+  Handle dcpl = UntimedDatasetCreation();
   Handle dset = internal::Dataset(
-      H5Dcreate2(file, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+      H5Dcreate2(file, name, type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
   if (!dset.valid() ||
       H5Dwrite(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
     IoFail(path, std::string("cannot write dataset '") + name + "'");
@@ -98,7 +108,9 @@ void WriteDataset(const std::string& path, const DemoDataset& data) {
     // Dense attribute storage (libver 1.8+) lifts the 64 KiB limit on episode_returns.
     Handle fapl = internal::PropertyList(H5Pcreate(H5P_FILE_ACCESS));
     H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
-    Handle file = internal::File(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
+    Handle fcpl = internal::PropertyList(H5Pcreate(H5P_FILE_CREATE));
+    H5Pset_obj_track_times(fcpl.get(), false);  // the root group's header: no times either
+    Handle file = internal::File(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
     if (!file.valid()) IoFail(tmp, "cannot create HDF5 file");
     const hid_t f = file.get();
     const size_t n = data.size();

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/common/error.h"
@@ -112,6 +116,22 @@ TEST_F(DemosHdf5Test, RoundTrip) {
   ASSERT_EQ(episodes.size(), 2u);
   EXPECT_TRUE(episodes[0].terminated);
   EXPECT_TRUE(episodes[1].truncated);
+}
+
+// The file holds no write times: the same dataset written a few seconds apart gives the same
+// bytes (what lets tests/demos/demos_cli_test.sh compare two recordings with cmp).
+TEST_F(DemosHdf5Test, SameDataGivesTheSameBytes) {
+  const DemoDataset d = MakeDataset();
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  WriteDataset(Path("a.h5"), d);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // HDF5 times are in seconds
+  WriteDataset(Path("b.h5"), d);
+  const std::string a = bytes(Path("a.h5"));
+  EXPECT_FALSE(a.empty());
+  EXPECT_TRUE(a == bytes(Path("b.h5")));
 }
 
 TEST_F(DemosHdf5Test, DenseRewardsAreOptional) {
