@@ -194,6 +194,9 @@ TEST(ActorProcessTest, EvaluationIsNoiseFreeAndReproducible) {
   weights.Write(m.msg);  // before the evaluator starts: it must still get them
 
   // What the evaluator must report: the mean-action returns of episodes seeded 100, 101, 102.
+  // Exact equality is right here: the evaluator child runs on this machine with this process's
+  // environment, so OpenBLAS picks the same kernel, and it acts on one observation at a time as
+  // below (nothing recorded elsewhere is compared; InvertedPendulum's return is a step count).
   auto env = envs::MakeEnv("inverted-pendulum");
   std::vector<double> expected;
   for (uint64_t j = 0; j < 3; ++j) {
