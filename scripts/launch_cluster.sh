@@ -2,7 +2,8 @@
 # Starts an apprentice cluster on this machine: replay server, discriminator (POfD/GAIL, or
 # learner.shaping.lambda1 > 0), learner, an evaluator and A pinned actors per core, from one config.
 # Logs, stats and checkpoints go under runs/<name>/. Ctrl-C (or the step/time budget) stops
-# everything cleanly after a checkpoint; a crashed actor is restarted.
+# everything cleanly after a checkpoint; a process that dies is restarted (with backoff, from its
+# checkpoint), and every process stops by itself within seconds if this script is killed.
 #
 #   scripts/launch_cluster.sh                       the default job (see DEFAULT_CONFIG below)
 #   scripts/launch_cluster.sh --config configs/hopper-sparse3-ddpgfd.yaml --actors-per-core 2
@@ -17,7 +18,9 @@
 #   --steps N              stop after N env steps (default: budget.env_steps of the config)
 #   --seconds S            stop after S seconds (default: budget.wall_s of the config)
 #   --set key=value        config override (repeatable)
-#   --resume DIR           continue runs/<name> from its checkpoints
+#   --resume DIR           continue runs/<name> from its checkpoints (a missing one is an error)
+#   --allow-fresh ROLE     with --resume: start ROLE (replay, learner, discriminator) fresh when its
+#                          checkpoint is missing (repeatable)
 #   --hosts FILE           also start actors on remote hosts over ssh (deploy/README.md)
 #   --quiet                no live progress lines
 #   --no-setup             skip scripts/setup.sh (the build must exist)
@@ -30,7 +33,7 @@ DEFAULT_CONFIG=configs/default.yaml
 
 usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; }
 config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1
-overrides=()
+overrides=() allow_fresh=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config=$2; shift 2 ;;
@@ -41,6 +44,10 @@ while [ $# -gt 0 ]; do
     --seconds) seconds=$2; shift 2 ;;
     --set) overrides+=("$2"); shift 2 ;;
     --resume) resume=$2; shift 2 ;;
+    --allow-fresh)
+      case "$2" in replay|learner|discriminator) allow_fresh+=("$2") ;;
+        *) echo "launch_cluster.sh: --allow-fresh takes replay, learner or discriminator, not '$2'" >&2; exit 2 ;; esac
+      shift 2 ;;
     --hosts) hosts=$2; shift 2 ;;
     --quiet) quiet=1; shift ;;
     --no-setup) setup=0; shift ;;
@@ -55,6 +62,8 @@ if [ "$setup" = 1 ]; then
   scripts/setup.sh || { echo "launch_cluster.sh: setup failed" >&2; exit 1; }
 fi
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$ROOT/deploy/cyclonedds-loopback.xml}
+# Children stop by themselves (SIGTERM, then their normal checkpointing path) if this script dies.
+export APPRENTICE_DIE_WITH_PARENT=$$
 BIN=$ROOT/build/bin
 
 # Every process checks the config with its own settings readers (`--plan`) before anything
@@ -107,8 +116,6 @@ mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
 mv "$plan_log" "$run_dir/logs/plan.log"
 common=(--config "$config" --set "run.name=$name" --set "run.dir=$run_dir")
 for o in "${overrides[@]}"; do common+=(--set "$o"); done
-resume_flag=()
-[ -n "$resume" ] && resume_flag=(--resume)
 
 declare -A pids roles logs
 stopping=0
@@ -155,15 +162,33 @@ trap 'interrupted=1' INT TERM
 trap 'for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done' EXIT
 
 echo "apprentice: run '$name' ($algorithm) in $run_dir, $((actors_per_core * cores)) actors on $cores cores"
-start replay replay-server "$run_dir/logs/replay.log" "$BIN/apprentice-replay-server" "${common[@]}" --id replay "${resume_flag[@]}"
+# How each role starts; a supervised restart passes "--resume --allow-fresh" so it continues from
+# its own checkpoint (or starts fresh when it died before writing one).
+start_role() {  # key [resume flags...]
+  local key=$1; shift
+  case "$key" in
+    replay) start replay replay-server "$run_dir/logs/replay.log" "$BIN/apprentice-replay-server" "${common[@]}" --id replay "$@" ;;
+    discriminator) start discriminator discriminator "$run_dir/logs/discriminator.log" "$BIN/apprentice-discriminator" "${common[@]}" --id discriminator "$@" ;;
+    learner) start learner learner "$run_dir/logs/learner.log" "$BIN/apprentice-learner" "${common[@]}" --id learner "$@" ;;
+    evaluator) start evaluator evaluator "$run_dir/logs/evaluator.log" "$BIN/apprentice-actor" "${common[@]}" --eval --id evaluator ;;
+    actor-*) start_actor "${key#actor-}" ;;
+  esac
+}
+resume_flags() {  # role: the flags of its first start
+  [ -n "$resume" ] || return 0
+  echo --resume
+  [[ " ${allow_fresh[*]} " == *" $1 "* ]] && echo --allow-fresh
+  return 0
+}
+start_role replay $(resume_flags replay)
 check_started replay 1
 if [ "$with_discriminator" = 1 ]; then
-  start discriminator discriminator "$run_dir/logs/discriminator.log" "$BIN/apprentice-discriminator" "${common[@]}" --id discriminator "${resume_flag[@]}"
+  start_role discriminator $(resume_flags discriminator)
   check_started discriminator 1
 fi
-start learner learner "$run_dir/logs/learner.log" "$BIN/apprentice-learner" "${common[@]}" --id learner "${resume_flag[@]}"
+start_role learner $(resume_flags learner)
 check_started learner 1
-start evaluator evaluator "$run_dir/logs/evaluator.log" "$BIN/apprentice-actor" "${common[@]}" --eval --id evaluator
+start_role evaluator
 num_actors=$((actors_per_core * cores))
 start_actor() {  # index: actor i runs on core i / actors_per_core
   start "actor-$1" "actor $1" "$run_dir/logs/actor-$1.log" "$BIN/apprentice-actor" "${common[@]}" \
@@ -196,6 +221,12 @@ best_eval() { [ -s "$run_dir/monitor.csv" ] && awk -F, 'NR == 1 { for (i = 1; i 
 
 start_time=$SECONDS
 restarts=0
+# Supervision: a role that dies is restarted after a backoff (1, 2, 4, ... at most 30 s), the
+# replay server, learner and discriminator from their checkpoints; each restart is logged with
+# its cause. A role that exits with 2 (bad config or data) or dies more than max_restarts times
+# ends the run with an error.
+max_restarts=${APPRENTICE_MAX_RESTARTS:-5}
+declare -A failures restart_at
 next_report=$((SECONDS + 10))
 reason="stopped"
 while :; do
@@ -204,20 +235,45 @@ while :; do
   for key in "${!pids[@]}"; do
     alive "$key" && continue
     case "$key" in
-      actor-*)
-        restarts=$((restarts + 1))
-        echo "apprentice: ${roles[$key]} exited; restarting it (restart $restarts)"
-        start_actor "${key#actor-}" ;;
       remote-*)
         echo "apprentice: ${roles[$key]} exited (remote actors are not restarted from here)"
-        unset "pids[$key]" ;;
+        unset "pids[$key]"; continue ;;
       monitor) start monitor monitor "$run_dir/logs/monitor.log" "$BIN/apprentice-monitor" --run "$name" --plain \
-                 --csv "$run_dir/monitor.csv.$SECONDS" --jsonl "$run_dir/stats.jsonl.$SECONDS" ;;
-      *)
-        echo "apprentice: the ${roles[$key]} exited unexpectedly; last lines of ${logs[$key]}:" >&2
-        tail -n 15 "${logs[$key]}" >&2
-        reason="failed (${roles[$key]} died)"
-        break 2 ;;
+                 --csv "$run_dir/monitor.csv.$SECONDS" --jsonl "$run_dir/stats.jsonl.$SECONDS"; continue ;;
+    esac
+    [ -n "${restart_at[$key]:-}" ] && continue  # already scheduled
+    wait "${pids[$key]}" 2>/dev/null
+    code=$?
+    cause="exit code $code"
+    [ "$code" -gt 128 ] && cause="signal $(kill -l $((code - 128)) 2>/dev/null || echo $((code - 128)))"
+    if [ "$key" = learner ] && [ "$code" = 0 ]; then
+      reason="the learner finished (learner.max_updates, or a stop command)"; break 2
+    fi
+    failed=$((${failures[$key]:-0} + 1))
+    failures[$key]=$failed
+    if [ "$code" = 2 ]; then
+      # Its config or data is bad: a restart would fail the same way.
+      echo "apprentice: the ${roles[$key]} exited with 2 (config or data error); last lines of ${logs[$key]}:" >&2
+      tail -n 15 "${logs[$key]}" >&2
+      reason="failed (${roles[$key]}: config or data error)"; break 2
+    fi
+    if [ "$failed" -gt "$max_restarts" ]; then
+      echo "apprentice: the ${roles[$key]} keeps failing ($failed times, last: $cause); last lines of ${logs[$key]}:" >&2
+      tail -n 15 "${logs[$key]}" >&2
+      reason="failed (${roles[$key]} keeps failing)"; break 2
+    fi
+    backoff=$((1 << (failed - 1)))
+    [ "$backoff" -gt 30 ] && backoff=30
+    restarts=$((restarts + 1))
+    restart_at[$key]=$((SECONDS + backoff))
+    echo "apprentice: the ${roles[$key]} died ($cause); restarting it in ${backoff} s (restart $failed of at most $max_restarts)"
+  done
+  for key in "${!restart_at[@]}"; do
+    [ "$SECONDS" -ge "${restart_at[$key]}" ] || continue
+    unset "restart_at[$key]"
+    case "$key" in
+      replay|learner|discriminator) start_role "$key" --resume --allow-fresh ;;
+      *) start_role "$key" ;;
     esac
   done
   elapsed=$((SECONDS - start_time))
@@ -237,6 +293,6 @@ echo "apprentice: $reason; checkpointing and stopping"
 stop_all
 status=0
 [[ "$reason" == failed* ]] && status=1
-echo "RESULT launch run=$name algorithm=$algorithm eval_return=$(col eval_return) best_eval_return=$(best_eval) env_steps=$(col env_steps) learner_updates=$(col learner_updates) wall_s=$((SECONDS - start_time)) actor_restarts=$restarts status=$reason"
+echo "RESULT launch run=$name algorithm=$algorithm eval_return=$(col eval_return) best_eval_return=$(best_eval) env_steps=$(col env_steps) learner_updates=$(col learner_updates) wall_s=$((SECONDS - start_time)) restarts=$restarts status=$reason"
 echo "apprentice: logs, stats and checkpoints in $run_dir (curves: build/bin/apprentice-monitor plot --csv $run_dir/monitor.csv --out $run_dir/curves.png)"
 exit $status

@@ -1,7 +1,11 @@
 #include "core/common/signals.h"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 
 namespace apprentice {
 namespace {
@@ -27,5 +31,14 @@ void InstallTerminationHandlers() {
 bool TerminationRequested() { return g_requested.load(); }
 int TerminationSignal() { return g_signal.load(); }
 void RequestTermination() { g_requested.store(true); }
+
+void TerminateWithParent() {
+  const char* parent = std::getenv("APPRENTICE_DIE_WITH_PARENT");
+  if (parent == nullptr || *parent == '\0') return;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  // The value is the parent's pid: if it is no longer our parent, it died before prctl.
+  const long expected = std::atol(parent);
+  if (expected > 0 && getppid() != static_cast<pid_t>(expected)) RequestTermination();
+}
 
 }  // namespace apprentice

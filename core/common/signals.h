@@ -13,4 +13,11 @@ bool TerminationRequested();
 int TerminationSignal();
 void RequestTermination();
 
+// When $APPRENTICE_DIE_WITH_PARENT is set (the launcher sets it for its children): SIGTERM
+// arrives when the parent process dies (Linux parent-death signal), so a killed launcher leaves
+// no process training without a budget; each stops through its normal, checkpointing path. A
+// parent that died before this call counts too. No-op otherwise (a process started by hand
+// outlives its shell as usual).
+void TerminateWithParent();
+
 }  // namespace apprentice

@@ -45,6 +45,7 @@ int RunGuarded(const std::string& role, const CommonOptions& common, const std::
   try {
     InitLogging(role, common.log_level);
     InstallTerminationHandlers();
+    TerminateWithParent();
     const int blas = LimitBlasThreads(BlasThreadsFor(common.blas_threads));
     spdlog::debug("BLAS threads: {}", blas > 0 ? std::to_string(blas) : "not OpenBLAS, left as they are");
     return body();

@@ -17,3 +17,6 @@ add_test(NAME reproducible_run_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproducible_run_test.sh ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(reproducible_run_test PROPERTIES TIMEOUT 400 LABELS integration
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+add_test(NAME fault_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(fault_test PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")

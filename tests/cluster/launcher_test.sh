@@ -45,7 +45,7 @@ kill -KILL "$victim"
 wait "$launcher"
 status=$?
 [ "$status" = 0 ] || fail "launcher exited with $status"
-grep -q "actor 1 exited; restarting it" "$log" || fail "the killed actor was not restarted"
+grep -q "the actor 1 died (signal KILL); restarting it" "$log" || fail "the killed actor was not restarted with its cause"
 grep -q "^RESULT launch run=$name" "$log" || fail "no RESULT line"
 grep -q "time budget reached" "$log" || fail "the run did not stop on budget.wall_s given with --set"
 rows=$(($(wc -l <"runs/$name/monitor.csv") - 1))
