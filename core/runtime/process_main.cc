@@ -10,10 +10,17 @@
 #include "core/common/logging.h"
 #include "core/common/signals.h"
 #include "core/runtime/run_config_channel.h"
+#include "core/runtime/version.h"
 
 namespace apprentice::runtime {
 
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
+  if (app.get_version_ptr() == nullptr) {
+    const std::string path = argc > 0 ? argv[0] : "apprentice";
+    const std::string program = path.substr(path.find_last_of('/') + 1);
+    app.set_version_flag("--version", program + " " + VersionString(),
+                         "print the version and the git commit of this build, then exit");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -18,7 +18,9 @@
 namespace apprentice::runtime {
 
 // Parses argv into app. nullopt: go on; otherwise the exit code to return at once (0 after
-// --help, 2 for every usage error, whatever CLI11's own code for it would be).
+// --help or --version, 2 for every usage error, subcommands' included, whatever CLI11's own code
+// for it would be). Adds --version ("apprentice-learner 0.1.0 (git 270a06e, dirty)", the name
+// from argv[0]; see version.h) unless app has a version flag already.
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv);
 
 // Sets the BLAS library's thread count when it is OpenBLAS (looked up at run time, so any BLAS
