@@ -17,7 +17,7 @@ packages=(
   libceres-dev
   libopencv-dev libosmesa6-dev
   libhdf5-dev
-  libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
+  libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   iproute2 procps python3
 )

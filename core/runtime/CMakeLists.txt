@@ -22,3 +22,12 @@ target_compile_definitions(apprentice_version PRIVATE
 apprentice_library(apprentice_runtime
   SOURCES process_options.cc process_main.cc control_listener.cc run_config_channel.cc
   DEPS apprentice_dds apprentice_common apprentice_version CLI11::CLI11)
+
+# provenance.json of a launch (apprentice-ctl provenance): build, host, BLAS, library versions.
+list(GET BLAS_LIBRARIES 0 apprentice_blas_library)
+apprentice_library(apprentice_provenance SOURCES provenance.cc
+  DEPS apprentice_version apprentice_common nlohmann_json::nlohmann_json mujoco::mujoco
+       CycloneDDS::ddsc Eigen3::Eigen opencv_core HDF5::HDF5 ${BLAS_LIBRARIES} ${CMAKE_DL_LIBS})
+target_compile_definitions(apprentice_provenance PRIVATE
+  APPRENTICE_BLAS_LIBRARY="${apprentice_blas_library}" APPRENTICE_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
+target_include_directories(apprentice_provenance SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -9,3 +9,4 @@ apprentice_test(video_test SOURCES video_test.cc DEPS ${OpenCV_LIBS} LABELS inte
 target_include_directories(video_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR})
 target_compile_definitions(video_test PRIVATE APPRENTICE_RENDER="$<TARGET_FILE:apprentice-render>")
 add_dependencies(video_test apprentice-render)
+apprentice_test(provenance_test SOURCES provenance_test.cc DEPS apprentice_provenance LABELS unit)
