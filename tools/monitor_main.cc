@@ -15,6 +15,7 @@
 #include "core/common/signals.h"
 #include "core/dds/node.h"
 #include "core/plot/line_plot.h"
+#include "core/runtime/process_main.h"
 #include "tools/curve_files.h"
 #include "tools/stats_collector.h"
 
@@ -105,12 +106,11 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--y", plot_ys, "columns to plot (default eval_return)");
   plot_cmd->add_option("--out", plot_out, "PNG file to write");
   plot_cmd->add_option("--title", plot_title, "panel title");
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
 
-  try {
+  return runtime::RunGuarded("monitor", runtime::CommonOptions{}, [&] {
     if (*plot_cmd) return Plot(plot_csvs, plot_labels, plot_ys, plot_out, plot_title);
 
-    InstallTerminationHandlers();
     dds::Node node({domain, run, "monitor-" + std::to_string(getpid())});
     tools::StatsCollector collector(node);
     tools::RowLog log(csv, jsonl);
@@ -136,11 +136,5 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return 0;
-  } catch (const Error& e) {
-    std::fprintf(stderr, "apprentice-monitor: %s\n", e.what());
-    return ExitCodeFor(e.code());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "apprentice-monitor: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -10,3 +10,6 @@ target_include_directories(video_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PR
 target_compile_definitions(video_test PRIVATE APPRENTICE_RENDER="$<TARGET_FILE:apprentice-render>")
 add_dependencies(video_test apprentice-render)
 apprentice_test(provenance_test SOURCES provenance_test.cc DEPS apprentice_provenance LABELS unit)
+add_test(NAME tools_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_cli_test PROPERTIES TIMEOUT 240 LABELS integration
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")

@@ -3,4 +3,4 @@
 apprentice_library(apprentice_demo_tools
   SOURCES demonstrator.cc dataset_tools.cc shooting.cc classic.cc arm_ik.cc insertion_script.cc sources.cc
   DEPS apprentice_demos apprentice_envs apprentice_policy Ceres::ceres)
-apprentice_executable(apprentice-demos SOURCES main.cc DEPS apprentice_demo_tools CLI11::CLI11)
+apprentice_executable(apprentice-demos SOURCES main.cc DEPS apprentice_demo_tools apprentice_runtime CLI11::CLI11)

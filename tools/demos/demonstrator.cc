@@ -6,6 +6,20 @@
 #include "core/common/error.h"
 
 namespace apprentice::demo_tools {
+namespace {
+
+// Cuts the rows of an unfinished episode off the end of data.
+void DropRowsFrom(demos::DemoDataset& data, size_t row) {
+  data.observations.resize(row * static_cast<size_t>(data.obs_dim));
+  data.actions.resize(row * static_cast<size_t>(data.act_dim));
+  data.rewards.resize(row);
+  data.dense_rewards.resize(row);
+  data.terminals.resize(row);
+  data.timeouts.resize(row);
+  data.next_observations.resize(row * static_cast<size_t>(data.obs_dim));
+}
+
+}  // namespace
 
 demos::DemoDataset Record(envs::Env& env, Demonstrator& demonstrator, const RecordOptions& options,
                           const std::string& source, std::vector<EpisodeSummary>* summaries) {
@@ -26,7 +40,12 @@ demos::DemoDataset Record(envs::Env& env, Demonstrator& demonstrator, const Reco
     env.Reset(options.seed + static_cast<uint64_t>(episode), obs);
     demonstrator.BeginEpisode(env, obs);
     EpisodeSummary summary;
+    const size_t first_row = data.size();
     for (;;) {
+      if (options.stop_requested && options.stop_requested()) {
+        DropRowsFrom(data, first_row);
+        return data;
+      }
       demonstrator.Act(env, obs, action);
       for (int i = 0; i < spec.act_dim; ++i) {
         const double half = 0.5 * (spec.act_high[i] - spec.act_low[i]);

@@ -50,6 +50,9 @@ struct RecordOptions {
   int truncate_steps = 0;
   // Called after each episode (for progress output); may be empty.
   std::function<void(int episode, const EpisodeSummary&)> on_episode;
+  // Polled before every step (may be empty); true: Record returns the episodes finished so far
+  // and drops the unfinished one (apprentice-demos stops this way on Ctrl-C).
+  std::function<bool()> stop_requested;
 };
 
 // Plays options.episodes episodes of demonstrator on env and records every transition:

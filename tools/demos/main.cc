@@ -4,19 +4,24 @@
 //   apprentice-demos script --task T --episodes N --out F.h5 [--noise σ] [--truncate-steps K]
 //   apprentice-demos info F.h5
 //   apprentice-demos merge A.h5 B.h5 ... --out F.h5
+// Ctrl-C (SIGINT/SIGTERM) stops record and script between steps without writing anything (exit 1).
 // Exit codes: 0 ok, 1 runtime failure (I/O, ...), 2 usage or bad input (bad file, config, task).
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
 
 #include "core/common/config.h"
 #include "core/common/error.h"
+#include "core/common/signals.h"
 #include "core/demos/reader.h"
 #include "core/demos/writer.h"
 #include "core/envs/registry.h"
 #include "core/policy/policy_file.h"
+#include "core/runtime/process_main.h"
+#include "core/runtime/process_options.h"
 #include "tools/demos/dataset_tools.h"
 #include "tools/demos/demonstrator.h"
 #include "tools/demos/sources.h"
@@ -27,8 +32,7 @@ namespace {
 
 struct EpisodeArgs {
   std::string task;
-  std::string config_path;
-  std::vector<std::string> sets;
+  runtime::CommonOptions config;  // --config and --set only
   int episodes = 1;
   std::string out;
   uint64_t seed = 1;
@@ -38,8 +42,10 @@ struct EpisodeArgs {
 
 void AddEpisodeOptions(CLI::App* cmd, EpisodeArgs& a, const char* noise_flag) {
   cmd->add_option("--task", a.task, "task name (core/envs/registry.h); default: task.name of --config");
-  cmd->add_option("--config", a.config_path, "run config YAML (task overrides; for record also policy.*)");
-  cmd->add_option("--set", a.sets, "config override key=value (e.g. task.max_episode_steps=200)");
+  cmd->add_option("--config", a.config.config_path,
+                  "run config YAML (task overrides; for record also policy.*)");
+  cmd->add_option("--set", a.config.overrides,
+                  "config override key=value (e.g. task.max_episode_steps=200)");
   cmd->add_option("--episodes", a.episodes, "number of episodes")->check(CLI::PositiveNumber);
   cmd->add_option("--out", a.out, "output HDF5 file")->required();
   cmd->add_option("--seed", a.seed, "episode j is reset with seed + j; the noise is seeded from it too");
@@ -50,8 +56,7 @@ void AddEpisodeOptions(CLI::App* cmd, EpisodeArgs& a, const char* noise_flag) {
 }
 
 Config LoadConfig(EpisodeArgs& a) {
-  Config config = a.config_path.empty() ? Config() : Config::LoadFile(a.config_path);
-  for (const std::string& s : a.sets) config.ApplyOverride(s);
+  Config config = runtime::LoadConfig(a.config);
   if (a.task.empty()) a.task = config.Get<std::string>("task.name", "");
   if (a.task.empty()) throw Error(ErrorCode::kInvalidArgument, "no task: pass --task or a --config with task.name");
   return config;
@@ -69,6 +74,7 @@ demo_tools::RecordOptions Options(const EpisodeArgs& a) {
                 s.success ? ", success" : "");
     std::fflush(stdout);
   };
+  o.stop_requested = TerminationRequested;
   return o;
 }
 
@@ -80,12 +86,18 @@ std::string Describe(const std::string& base, const EpisodeArgs& a) {
   return s;
 }
 
-void Finish(const EpisodeArgs& a, const demos::DemoDataset& data) {
+int Finish(const EpisodeArgs& a, const demos::DemoDataset& data) {
+  if (TerminationRequested()) {
+    spdlog::error("interrupted (signal {}) after {} of {} episodes: {} not written",
+                  TerminationSignal(), data.episode_returns.size(), a.episodes, a.out);
+    return 1;
+  }
   demos::WriteDataset(a.out, data);
   double sum = 0;
   for (double r : data.episode_returns) sum += r;
   std::printf("wrote %s: %zu episodes, %zu steps, mean dense return %.2f\n", a.out.c_str(),
               data.episode_returns.size(), data.size(), sum / data.episode_returns.size());
+  return 0;
 }
 
 }  // namespace
@@ -121,12 +133,8 @@ int main(int argc, char** argv) {
   merge->add_option("--out", merge_out, "output HDF5 file")->required();
   merge->add_flag("--allow-mixed-tasks", merge_options.allow_mixed_tasks, "merge files of different tasks");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  try {
+  if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
+  return runtime::RunGuarded("demos", runtime::CommonOptions{}, [&] {
     if (*record) {
       const Config config = LoadConfig(rec);
       auto env = envs::MakeEnv(rec.task, config.Section("task"));
@@ -137,29 +145,28 @@ int main(int argc, char** argv) {
       const auto data = demo_tools::Record(
           *env, demo, Options(rec),
           Describe("policy:" + policy_path + "@v" + std::to_string(snapshot.version), rec));
-      Finish(rec, data);
-    } else if (*script) {
+      return Finish(rec, data);
+    }
+    if (*script) {
       const Config config = LoadConfig(scr);
       auto env = envs::MakeEnv(scr.task, config.Section("task"));
       std::string name;
       auto demo = demo_tools::MakeScriptedDemonstrator(*env, shooting, &name);
       std::printf("scripting %d episodes of %s with %s\n", scr.episodes, scr.task.c_str(), name.c_str());
       const auto data = demo_tools::Record(*env, *demo, Options(scr), Describe("scripted:" + name, scr));
-      Finish(scr, data);
-    } else if (*info) {
+      return Finish(scr, data);
+    }
+    if (*info) {
       std::fputs(demo_tools::FormatInfo(info_path, demos::ReadDataset(info_path)).c_str(), stdout);
-    } else if (*merge) {
+      return 0;
+    }
+    if (*merge) {
       const auto data = demo_tools::MergeFiles(merge_inputs, merge_options);
       demos::WriteDataset(merge_out, data);
       std::printf("wrote %s: %zu files, %zu episodes, %zu steps\n", merge_out.c_str(), merge_inputs.size(),
                   data.episode_returns.size(), data.size());
+      return 0;
     }
-  } catch (const Error& e) {
-    std::fprintf(stderr, "apprentice-demos: %s\n", e.what());
-    return ExitCodeFor(e.code());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "apprentice-demos: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    throw Error(ErrorCode::kInternal, "no subcommand was parsed");
+  });
 }

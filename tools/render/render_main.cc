@@ -1,33 +1,40 @@
 // apprentice-render: a video of a policy snapshot (or of zero actions) on a MuJoCo task,
 // rendered headless (OSMesa) and written with OpenCV.
 //   apprentice-render --config run.yaml [--policy policy.snapshot] --out episode.avi
+// Ctrl-C (SIGINT/SIGTERM) ends the video early: the frames so far are written, exit code 1.
 // Exit codes: 0 ok, 1 failure, 2 usage or bad input.
 #include <cstdio>
 #include <random>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/videoio.hpp>
+#include <spdlog/spdlog.h>
 
 #include "core/common/config.h"
 #include "core/common/error.h"
+#include "core/common/signals.h"
 #include "core/envs/registry.h"
 #include "core/policy/acting_policy.h"
 #include "core/policy/policy_file.h"
+#include "core/runtime/process_main.h"
+#include "core/runtime/process_options.h"
 #include "tools/render/video_renderer.h"
 
 using namespace apprentice;
 
 int main(int argc, char** argv) {
   CLI::App app{"apprentice-render: headless video of a policy on a MuJoCo task"};
-  std::string config_path, policy_path, out = "episode.avi", task;
-  std::vector<std::string> overrides;
+  runtime::CommonOptions config_options;  // --config and --set only
+  std::string policy_path, out = "episode.avi", task;
   render::VideoOptions options;
   int episodes = 1, max_frames = 0;
   uint64_t seed = 1;
-  app.add_option("-c,--config", config_path, "run config (task and policy shape)");
+  app.add_option("-c,--config", config_options.config_path, "run config (task and policy shape)");
   app.add_option("--task", task, "task name (overrides task.name)");
-  app.add_option("-s,--set", overrides, "config override key=value");
-  app.add_option("--policy", policy_path, "policy snapshot (apprentice-ctl snapshot); default: zero actions");
+  app.add_option("-s,--set", config_options.overrides, "config override key=value");
+  app.add_option("--policy", policy_path,
+                 "policy snapshot (apprentice-ctl snapshot); default: zero actions")
+      ->check(CLI::ExistingFile);
   app.add_option("--out", out, "video file (.avi, MJPG)");
   app.add_option("--episodes", episodes, "episodes to record")->check(CLI::PositiveNumber);
   app.add_option("--max-frames", max_frames, "stop after this many frames (0: whole episodes)");
@@ -36,14 +43,15 @@ int main(int argc, char** argv) {
   app.add_option("--height", options.height, "frame height")->check(CLI::Range(16, 4096));
   app.add_option("--camera", options.camera, "camera id (-1: tracking camera)");
   app.add_option("--fps", options.fps, "frames per second of the file (0: real time)");
-  CLI11_PARSE(app, argc, argv);
-  try {
-    Config config = config_path.empty() ? Config() : Config::LoadFile(config_path);
-    for (const auto& o : overrides) config.ApplyOverride(o);
+  if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
+  return runtime::RunGuarded("render", runtime::CommonOptions{}, [&] {
+    Config config = runtime::LoadConfig(config_options);
     if (!task.empty()) config.ApplyOverride("task.name=" + task);
     auto env = envs::MakeEnv(config.Get<std::string>("task.name"), config.Section("task"));
     envs::MujocoEnv* sim = render::FindMujocoEnv(*env);
-    if (sim == nullptr) throw Error(ErrorCode::kInvalidArgument, env->spec().name + " is not a MuJoCo task: nothing to render");
+    if (sim == nullptr)
+      throw Error(ErrorCode::kInvalidArgument,
+                  env->spec().name + " is not a MuJoCo task: nothing to render");
     const auto& spec = env->spec();
     std::unique_ptr<policy::ActingPolicy> acting;
     if (!policy_path.empty()) {
@@ -57,7 +65,8 @@ int main(int argc, char** argv) {
     std::vector<float> obs(spec.obs_dim), action(spec.act_dim, 0.0f), none;
     std::mt19937_64 rng(seed);
     int frames = 0;
-    for (int e = 0; e < episodes && (max_frames == 0 || frames < max_frames); ++e) {
+    for (int e = 0;
+         e < episodes && (max_frames == 0 || frames < max_frames) && !TerminationRequested(); ++e) {
       env->Reset(seed + e, obs);
       double ret = 0;
       envs::StepResult r;
@@ -68,14 +77,18 @@ int main(int argc, char** argv) {
         if (acting) acting->Act(obs, 1, true, rng, action, none);
         r = env->Step(action, obs);
         ret += r.dense_reward;
-      } while (!r.terminated && !r.truncated && (max_frames == 0 || frames < max_frames));
+      } while (!r.terminated && !r.truncated && (max_frames == 0 || frames < max_frames) &&
+               !TerminationRequested());
       std::printf("episode %d: return %.2f, %d frames so far\n", e, ret, frames);
+      std::fflush(stdout);
     }
     writer.release();
     std::printf("wrote %s: %d frames at %.1f fps\n", out.c_str(), frames, fps);
+    if (TerminationRequested()) {
+      spdlog::error("interrupted (signal {}): the video ends after {} frames", TerminationSignal(),
+                    frames);
+      return 1;
+    }
     return 0;
-  } catch (const Error& e) {
-    std::fprintf(stderr, "apprentice-render: %s\n", e.what());
-    return ExitCodeFor(e.code());
-  }
+  });
 }
