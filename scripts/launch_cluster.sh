@@ -27,6 +27,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 DEFAULT_CONFIG=configs/default.yaml
+launch_command=$(printf '%q ' "$0" "$@")  # as typed, for provenance.json
 
 usage() { sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; }
 config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1
@@ -98,6 +99,12 @@ mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
 [ -n "$seconds" ] || seconds=$(get "$config" budget wall_s 0)
 common=(--config "$config" --set "run.name=$name" --set "run.dir=$run_dir")
 for o in "${overrides[@]}"; do common+=(--set "$o"); done
+# provenance.json: build (version, git commit), resolved config, this command line, host, CPU,
+# BLAS, library versions, start time. A resumed run keeps the earlier launches' records.
+[ -f "$run_dir/provenance.json" ] && mv "$run_dir/provenance.json" "$run_dir/provenance.$(date -r "$run_dir/provenance.json" +%Y%m%dT%H%M%S).json"
+"$BIN/apprentice-ctl" provenance "${common[@]}" --command "${launch_command% }" --out "$run_dir/provenance.json" \
+  >"$run_dir/logs/provenance.log" 2>&1 || {
+  rc=$?; echo "launch_cluster.sh: cannot write $run_dir/provenance.json:" >&2; cat "$run_dir/logs/provenance.log" >&2; exit $rc; }
 resume_flag=()
 [ -n "$resume" ] && resume_flag=(--resume)
 # The learner reads the config with its own settings readers and says what must run beside it

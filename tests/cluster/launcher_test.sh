@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The launcher refuses a bad config before starting anything; it starts a small cluster, restarts a killed actor, stops on its time budget with a
-# clean shutdown (exit 0, a RESULT line, monitor rows) and leaves no stray processes.
+# clean shutdown (exit 0, a RESULT line, monitor rows, provenance.json) and leaves no stray processes.
 #   launcher_test.sh SOURCE_DIR
 set -uo pipefail
 cd "$1"
@@ -46,6 +46,14 @@ status=$?
 [ "$status" = 0 ] || fail "launcher exited with $status"
 grep -q "actor 1 exited; restarting it" "$log" || fail "the killed actor was not restarted"
 grep -q "^RESULT launch run=$name" "$log" || fail "no RESULT line"
+# The launch recorded what it ran (apprentice-ctl provenance): valid JSON, the resolved config.
+python3 - "runs/$name/provenance.json" "$name" <<'PY' >>"$log" 2>&1 || fail "runs/$name/provenance.json is missing or wrong"
+import json, sys
+p = json.load(open(sys.argv[1], encoding="utf-8"))
+assert p["config"]["run"]["name"] == sys.argv[2] and p["config"]["learner"]["batch_size"] == 32, p["config"]
+assert "--actors-per-core 2 --seconds 90" in p["command"], p["command"]
+assert p["project"]["version"] and p["project"]["git_commit"] and p["host"]["cores"] >= 1, p
+PY
 rows=$(($(wc -l <"runs/$name/monitor.csv") - 1))
 [ "$rows" -ge 5 ] || fail "the monitor wrote $rows rows"
 sleep 1
