@@ -30,6 +30,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 DEFAULT_CONFIG=configs/default.yaml
+launch_command=$(printf '%q ' "$0" "$@")  # as typed, for provenance.json
 
 usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; }
 config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1
@@ -75,6 +76,11 @@ if [ -n "$resume" ]; then
   [ -f "$resume/config.yaml" ] || { echo "launch_cluster.sh: $resume/config.yaml not found: nothing to resume" >&2; exit 2; }
   config=$resume/config.yaml
   [ -n "$name" ] || name=$(cat "$resume/run_name" 2>/dev/null)
+  # The first launch's --set overrides come first; this command line's apply on top.
+  if [ -f "$resume/overrides" ]; then
+    mapfile -t earlier <"$resume/overrides"
+    overrides=("${earlier[@]}" "${overrides[@]}")
+  fi
 else
   [ -f "$config" ] || { echo "launch_cluster.sh: config file '$config' not found" >&2; exit 2; }
 fi
@@ -110,12 +116,19 @@ else
   mkdir -p "$run_dir"
   cp "$config" "$run_dir/config.yaml"
   echo "$name" >"$run_dir/run_name"  # --name may differ from run.name: --resume keeps it
+  printf '%s\n' "${overrides[@]}" >"$run_dir/overrides"  # --resume applies them again
   config=$run_dir/config.yaml
 fi
 mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
 mv "$plan_log" "$run_dir/logs/plan.log"
 common=(--config "$config" --set "run.name=$name" --set "run.dir=$run_dir")
 for o in "${overrides[@]}"; do common+=(--set "$o"); done
+# provenance.json: build (version, git commit), resolved config, this command line, host, CPU,
+# BLAS, library versions, start time. A resumed run keeps the earlier launches' records.
+[ -f "$run_dir/provenance.json" ] && mv "$run_dir/provenance.json" "$run_dir/provenance.$(date -r "$run_dir/provenance.json" +%Y%m%dT%H%M%S).json"
+"$BIN/apprentice-ctl" provenance "${common[@]}" --command "${launch_command% }" --out "$run_dir/provenance.json" \
+  >"$run_dir/logs/provenance.log" 2>&1 || {
+  rc=$?; echo "launch_cluster.sh: cannot write $run_dir/provenance.json:" >&2; cat "$run_dir/logs/provenance.log" >&2; exit $rc; }
 
 declare -A pids roles logs
 stopping=0
