@@ -116,7 +116,8 @@ else
   mkdir -p "$run_dir"
   cp "$config" "$run_dir/config.yaml"
   echo "$name" >"$run_dir/run_name"  # --name may differ from run.name: --resume keeps it
-  printf '%s\n' "${overrides[@]}" >"$run_dir/overrides"  # --resume applies them again
+  : >"$run_dir/overrides"  # --resume applies them again
+  for o in "${overrides[@]}"; do printf '%s\n' "$o" >>"$run_dir/overrides"; done
   config=$run_dir/config.yaml
 fi
 mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
