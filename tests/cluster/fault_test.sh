@@ -64,6 +64,6 @@ launcher=$!
 wait_for 60 test -s "runs/$name2/monitor.csv" || fail "the second run did not start"
 kill -KILL "$launcher"
 # (the pattern's [.] keeps pgrep from matching the bash -c that runs it)
-wait_for 15 bash -c "! pgrep -f -- 'run[.]name=$name2|--run $name2' >/dev/null" ||
+wait_for 15 bash -c "! pgrep -f -- 'run[.]name=$name2|--run[ ]$name2' >/dev/null" ||
   fail "children of a killed launcher still run after 15 s: $(pgrep -af -- "run.name=$name2")"
 echo "PASS: replay, learner and evaluator killed, replay stopped, launcher killed: run finished, demos held once, no orphans"

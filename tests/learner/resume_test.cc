@@ -110,7 +110,7 @@ TEST(LearnerProcess, ResumeContinuesPolicyVersionAndCounters) {
   EXPECT_GT(r2.GetU64("agent.updates"), u1);
   EXPECT_EQ(r2.GetU64("learner.pretrain_updates"), r2.GetU64("agent.updates"));
 
-  // A corrupted checkpoint is refused (exit 1), never loaded.
+  // A corrupted checkpoint is refused (exit 2, naming the file), never loaded.
   std::vector<char> bytes;
   {
     std::ifstream in(ckpt, std::ios::binary);
@@ -119,7 +119,7 @@ TEST(LearnerProcess, ResumeContinuesPolicyVersionAndCounters) {
   bytes[bytes.size() / 2] ^= 0x01;
   std::ofstream(ckpt, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   c.Start("learner-corrupt", APPRENTICE_LEARNER_BIN, {"--resume"});
-  EXPECT_EQ(c.child("learner-corrupt").Wait(30s), 1) << c.Logs();
+  EXPECT_EQ(c.child("learner-corrupt").Wait(30s), 2) << c.Logs();
   EXPECT_NE(testing::ReadText(c.Log("learner-corrupt")).find("checksum"), std::string::npos);
   c.StopAll();
   std::filesystem::remove_all(c.dir());

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Every binary's command-line contract (core/runtime/process_main.h): --help and --version exit 0,
 # --version prints "NAME X.Y.Z (git abcdef0[, dirty])"; an unknown option (in a subcommand too),
-# a missing subcommand or required argument, and a config file that does not exist exit 2; a
-# runtime failure exits 1. The four tools and the four process binaries; and apprentice-ctl
+# a missing subcommand or required argument, a config file that does not exist and --resume from
+# a missing or damaged checkpoint exit 2; a runtime failure exits 1. The four tools and the four process binaries; and apprentice-ctl
 # provenance writes valid JSON with the resolved config.
 #   cli_test.sh BIN_DIR SOURCE_DIR
 set -uo pipefail
@@ -112,10 +112,16 @@ expect 2 "the replay server without a config" "$bin/apprentice-replay-server" --
 expect 1 "an actor whose run config never comes" "$bin/apprentice-actor" --run "$run" --config-timeout 0.5
 expect 1 "a discriminator whose run config never comes" "$bin/apprentice-discriminator" --run "$run" --config-wait 0.5
 printf 'not a checkpoint' >"$tmp/bad.ckpt"
-expect 1 "a replay server resuming from a damaged checkpoint" "$bin/apprentice-replay-server" \
-  --config configs/default.yaml --set "run.name=$run" --set "replay.checkpoint.path=$tmp/bad.ckpt" --resume
-expect 1 "a learner resuming from a damaged checkpoint" "$bin/apprentice-learner" \
-  --config configs/default.yaml --set "run.name=$run" --set "learner.checkpoint.path=$tmp/bad.ckpt" --resume
+# --resume never starts from scratch silently: a damaged or a missing checkpoint is exit 2, named.
+for role in replay learner; do
+  b=apprentice-replay-server; [ "$role" = learner ] && b=apprentice-learner
+  expect 2 "the $role resuming from a damaged checkpoint" "$bin/$b" \
+    --config configs/default.yaml --set "run.name=$run" --set "$role.checkpoint.path=$tmp/bad.ckpt" --resume
+  grep -q "$tmp/bad.ckpt" "$tmp/out" || fail "the $role does not name the damaged checkpoint"
+  expect 2 "the $role resuming from a missing checkpoint" "$bin/$b" \
+    --config configs/default.yaml --set "run.name=$run" --set "$role.checkpoint.path=$tmp/none.ckpt" --resume
+  grep -q "allow-fresh" "$tmp/out" || fail "the $role does not point to --allow-fresh"
+done
 
 # provenance: valid JSON, the overrides applied, the command line kept byte for byte.
 command="scripts/launch_cluster.sh --set 'run.note=\"quoted\" \\ back'	--name λ"
