@@ -9,6 +9,7 @@
 #include "core/common/error.h"
 #include "core/common/logging.h"
 #include "core/common/signals.h"
+#include "core/runtime/float_environment.h"
 #include "core/runtime/run_config_channel.h"
 
 namespace apprentice::runtime {
@@ -41,6 +42,7 @@ int BlasThreadsFor(int threads) {
 
 int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body) {
   try {
+    FlushDenormals();
     InitLogging(role, common.log_level);
     InstallTerminationHandlers();
     const int blas = LimitBlasThreads(BlasThreadsFor(common.blas_threads));

@@ -30,10 +30,11 @@ int LimitBlasThreads(int threads);
 // threads > 0, else $OPENBLAS_NUM_THREADS when set, else 1.
 int BlasThreadsFor(int threads);
 
-// Starts logging as `role` at common.log_level, installs the SIGINT/SIGTERM handlers, limits
-// BLAS threads (common.blas_threads, see LimitBlasThreads), runs body
-// and returns its exit code. What body throws is logged and mapped: apprentice::Error to
-// ExitCodeFor (2 for config, usage and data-file errors), anything else to 1.
+// Flushes denormals (float_environment.h: in this thread and the BLAS workers), starts logging
+// as `role` at common.log_level, installs the SIGINT/SIGTERM handlers, limits BLAS threads
+// (common.blas_threads, see LimitBlasThreads), runs body and returns its exit code. What body
+// throws is logged and mapped: apprentice::Error to ExitCodeFor (2 for config, usage and
+// data-file errors), anything else to 1.
 int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body);
 
 // A process's view of its run: the config and a DDS node on the run's partition.
