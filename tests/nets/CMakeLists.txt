@@ -4,7 +4,7 @@ apprentice_test(nets_test
   DEPS apprentice_nets LABELS unit TIMEOUT 120)
 
 # The benchmark behind scripts/bench.sh nets (not a test: it takes ~30 s and needs a quiet core).
-apprentice_executable(nets_bench SOURCES nets_bench.cc DEPS apprentice_nets)
+apprentice_executable(nets_bench SOURCES nets_bench.cc DEPS apprentice_nets apprentice_float_environment)
 
 # Counts heap allocations of the training hot loop: malloc calls from the statically linked
 # apprentice_nets objects are wrapped (see allocation_test.cc).

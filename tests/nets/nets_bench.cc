@@ -7,16 +7,24 @@
 //          clipped surrogate + value loss, joint grad-norm clipping, Adam
 //   act    an actor's per-step inference at batch 1: the DDPG policy (256-256) and the PPO
 //          Gaussian policy (64-64), microseconds per call
+//   denormal  the ddpg update with denormal weights planted (--denormal-fraction of the hidden
+//          units of every net, 1/4 by default: their incoming and outgoing weights and biases,
+//          so activations, deltas and weight gradients through them are denormal too), with
+//          FTZ/DAZ off and on (core/runtime/float_environment.h), alternating repeats; every
+//          update starts from the planted weights again (Adam would move them off denormal).
+//          The other benchmarks run with the process's default float environment (FTZ/DAZ off).
 // Prints "key=value" lines; rates are the median of --repeats timed runs of ~--seconds each.
 #include <cblas.h>
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <random>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -25,6 +33,7 @@
 #include "core/nets/gaussian_policy.h"
 #include "core/nets/losses.h"
 #include "core/nets/optimiser.h"
+#include "core/runtime/float_environment.h"
 
 namespace apprentice::nets {
 namespace {
@@ -156,6 +165,102 @@ struct Ppo {
   }
 };
 
+// Sets `fraction` of the hidden units of every layer of p (tensors "...l<i>.w", out x in, and
+// "...l<i>.b") to denormal: their rows of l<i>.w and l<i>.b and their columns of l<i+1>.w get
+// values of random sign and magnitude between 1e-41 and 1e-38. Returns the denormal count.
+int64_t PlantDenormals(Parameters& p, double fraction, std::mt19937_64& rng) {
+  static const std::regex kName(R"(.*l(\d+)\.(w|b))");
+  std::vector<int> weights, biases;  // tensor index per layer
+  const auto& tensors = p.layout().tensors();
+  for (int t = 0; t < static_cast<int>(tensors.size()); ++t) {
+    std::smatch m;
+    if (!std::regex_match(tensors[t].name, m, kName)) continue;
+    const size_t layer = std::stoul(m[1]);
+    auto& list = m[2] == "w" ? weights : biases;
+    if (list.size() <= layer) list.resize(layer + 1, -1);
+    list[layer] = t;
+  }
+  std::uniform_real_distribution<float> log10_magnitude(-41.0f, -38.0f);
+  std::bernoulli_distribution negative(0.5);
+  auto denormal = [&] {
+    const float v = std::pow(10.0f, log10_magnitude(rng));
+    return negative(rng) ? -v : v;
+  };
+  const int every = std::max(1, static_cast<int>(1.0 / fraction + 0.5));
+  for (size_t layer = 0; layer + 1 < weights.size(); ++layer) {  // hidden layers only
+    MatrixMap w = p.tensor(weights[layer]), b = p.tensor(biases[layer]);
+    MatrixMap next = p.tensor(weights[layer + 1]);
+    for (Eigen::Index unit = 0; unit < w.rows(); unit += every) {
+      for (Eigen::Index c = 0; c < w.cols(); ++c) w(unit, c) = denormal();
+      b(unit, 0) = denormal();
+      for (Eigen::Index r = 0; r < next.rows(); ++r) next(r, unit) = denormal();
+    }
+  }
+  int64_t count = 0;
+  for (float v : p.values()) count += std::fpclassify(v) == FP_SUBNORMAL;
+  return count;
+}
+
+// The ddpg update from planted denormal weights: each call restores the planted values of the
+// four nets (a copy of ~1 MB, the same cost in both float environments) and runs one update.
+struct DenormalDdpg {
+  Ddpg ddpg;
+  Vector actor, actor_target, critic, critic_target;
+  int64_t planted = 0, total = 0;
+
+  explicit DenormalDdpg(double fraction) {
+    std::mt19937_64 rng(11);
+    planted += PlantDenormals(ddpg.actor.parameters(), fraction, rng);
+    planted += PlantDenormals(ddpg.critic.parameters(), fraction, rng);
+    planted *= 2;  // the targets are copies
+    total = 2 * (ddpg.actor.parameters().size() + ddpg.critic.parameters().size());
+    actor = actor_target = ddpg.actor.parameters().values();
+    critic = critic_target = ddpg.critic.parameters().values();
+  }
+  void Update() {
+    ddpg.actor.parameters().values() = actor;
+    ddpg.actor_target.parameters().values() = actor_target;
+    ddpg.critic.parameters().values() = critic;
+    ddpg.critic_target.parameters().values() = critic_target;
+    ddpg.Update();
+  }
+};
+
+// Updates/s of DenormalDdpg with FTZ/DAZ off and on: both from the same call count, alternating
+// within each repeat so that both see the same machine load; medians over repeats.
+std::pair<double, double> DenormalRates(DenormalDdpg& d, double seconds, int repeats) {
+  runtime::KeepDenormals();
+  for (int i = 0; i < 3; ++i) d.Update();
+  int n = 1;
+  for (;;) {  // calibrated without flushing, the slower mode
+    const auto t0 = Clock::now();
+    for (int i = 0; i < n; ++i) d.Update();
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (dt > seconds / 4) {
+      n = std::max(1, static_cast<int>(n * seconds / dt));
+      break;
+    }
+    n *= 2;
+  }
+  std::vector<double> off, on;
+  for (int r = 0; r < repeats; ++r) {
+    for (const bool flush : {false, true}) {
+      if (flush) {
+        runtime::FlushDenormals();
+      } else {
+        runtime::KeepDenormals();
+      }
+      const auto t0 = Clock::now();
+      for (int i = 0; i < n; ++i) d.Update();
+      (flush ? on : off).push_back(n / std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+  }
+  runtime::KeepDenormals();
+  std::sort(off.begin(), off.end());
+  std::sort(on.begin(), on.end());
+  return {off[off.size() / 2], on[on.size() / 2]};
+}
+
 double SgemmPeak(int n, double seconds, int repeats) {
   std::mt19937_64 rng(7);
   const Matrix a = Random(n, n, rng), b = Random(n, n, rng);
@@ -175,6 +280,7 @@ double SgemmPeak(int n, double seconds, int repeats) {
 int main(int argc, char** argv) {
   using namespace apprentice::nets;
   double seconds = 1.0;
+  double denormal_fraction = 0.25;
   int repeats = 5;
   std::vector<std::string> what;
   for (int i = 1; i < argc; ++i) {
@@ -183,15 +289,24 @@ int main(int argc, char** argv) {
       seconds = std::atof(argv[++i]);
     } else if (arg == "--repeats" && i + 1 < argc) {
       repeats = std::atoi(argv[++i]);
-    } else if (arg == "sgemm" || arg == "ddpg" || arg == "ppo" || arg == "act") {
+    } else if (arg == "--denormal-fraction" && i + 1 < argc) {
+      denormal_fraction = std::atof(argv[++i]);
+    } else if (arg == "sgemm" || arg == "ddpg" || arg == "ppo" || arg == "act" ||
+               arg == "denormal") {
       what.push_back(arg);
     } else {
-      std::fprintf(stderr,
-                   "usage: nets_bench [sgemm] [ddpg] [ppo] [act] [--seconds S] [--repeats N]\n");
+      std::fprintf(
+          stderr,
+          "usage: nets_bench [sgemm] [ddpg] [ppo] [act] [denormal] [--seconds S] [--repeats N]"
+          " [--denormal-fraction F]\n");
       return 2;
     }
   }
-  if (what.empty()) what = {"sgemm", "ddpg", "ppo", "act"};
+  if (what.empty()) what = {"sgemm", "ddpg", "ppo", "act", "denormal"};
+  if (!(denormal_fraction > 0 && denormal_fraction <= 1)) {
+    std::fprintf(stderr, "nets_bench: --denormal-fraction must be in (0, 1]\n");
+    return 2;
+  }
   Eigen::setNbThreads(1);
   const char* threads = std::getenv("OPENBLAS_NUM_THREADS");
   if (threads == nullptr || std::string(threads) != "1") {
@@ -205,6 +320,13 @@ int main(int argc, char** argv) {
       const double rate = Rate([&] { ddpg.Update(); }, seconds, repeats);
       std::printf("ddpg_updates_per_s=%.1f\nddpg_mflop_per_update=%.2f\nddpg_gflops=%.2f\n", rate,
                   ddpg.Flops() / 1e6, rate * ddpg.Flops() / 1e9);
+    } else if (w == "denormal") {
+      DenormalDdpg d(denormal_fraction);
+      const auto [off, on] = DenormalRates(d, seconds, repeats);
+      std::printf(
+          "ddpg_denormal_updates_per_s=%.1f\nddpg_denormal_ftz_updates_per_s=%.1f\n"
+          "ddpg_denormal_weight_fraction=%.3f\n",
+          off, on, static_cast<double>(d.planted) / d.total);
     } else if (w == "act") {
       DeterministicPolicy ddpg_pi({.obs_dim = 11, .act_dim = 3, .hidden = {256, 256}}, 8);
       GaussianPolicy ppo_pi({.obs_dim = 11, .act_dim = 3, .hidden = {64, 64}}, 9);
