@@ -9,7 +9,12 @@
 # runs/bench-ddpgfd/<run>.csv (monitor rows: dense eval return / success vs env steps and wall
 # clock) and curves_*.png, and ends with
 #   RESULT ddpgfd hopper_sparse3_demos=.. hopper_sparse3_nodemos=.. peg_demos_success=.. peg_nodemos_success=.. learner_updates_per_s=..
-# (best evaluation round: mean dense return for Hopper, success rate for peg). Demonstration files
+#          nets_bench_ddpg_updates_per_s=.. learner_vs_nets_bench=..
+# (best evaluation round: mean dense return for Hopper, success rate for peg). Before the runs,
+# nets_bench times one DDPG update alone on one core on the Hopper shapes (obs 11, act 3, 256-256,
+# batch 256); learner_vs_nets_bench = the Hopper runs' mean learner updates/s / that figure (the
+# learner shares the cores with the actors and is held by the rate limiter; DDPGfD's update also
+# does twin critics and the n-step loss, DDPG's is the same work). Demonstration files
 # come from the shipped-demos issue (demos/hopper-sparse3.h5, demos/peg-insertion.h5); a run whose
 # file is missing is reported as nan. Every run holds the same replay ratio (the replay server's
 # rate limiter: samples_per_insert = UPDATES_PER_ENV_STEP × batch 256), so with and without
@@ -22,8 +27,10 @@ ratio=${3:-1}
 spi=$((ratio * 256))
 seed=${SEED:-1}  # SEED=2 scripts/bench.sh ddpgfd: the same four runs with another seed
 build=${BUILD_DIR:-build}
-cmake --build "$build" -j2 --target apprentice-learner apprentice-actor apprentice-replay-server apprentice-monitor >/dev/null
+cmake --build "$build" -j2 --target apprentice-learner apprentice-actor apprentice-replay-server apprentice-monitor nets_bench >/dev/null
 bin=$build/bin
+# The learner's update alone, on the Hopper shapes, before anything else of this script runs.
+nb=$(OPENBLAS_NUM_THREADS=1 "$bin/nets_bench" ddpg --seconds 1 --repeats 3 | sed -n 's/^ddpg_updates_per_s=//p' || true)
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/deploy/cyclonedds-loopback.xml}
 out=runs/bench-ddpgfd${SEED:+-seed$SEED}
 mkdir -p "$out"
@@ -78,5 +85,8 @@ for pair in "hopper-sparse3-demos hopper-sparse3-nodemos eval_return hopper" "pe
     --out "$out/curves_$4.png" --title "$4: $3" >/dev/null 2>&1 || true
 done
 ups=$(printf '%s\n' "$hdu" "$hnu" "$pdu" "$pnu" | awk '$1 != "nan" { s += $1; n++ } END { printf "%.1f", n ? s / n : 0 }')
+hups=$(printf '%s\n' "$hdu" "$hnu" | awk '$1 != "nan" { s += $1; n++ } END { printf "%.1f", n ? s / n : 0 }')
+vs=$(awk -v u="$hups" -v b="${nb:-0}" 'BEGIN { if (b > 0 && u > 0) printf "%.2f", u / b; else print "nan" }')
 echo "runs, CSV and PNG in $out (budget $steps env steps, ${wall} s a run)"
-echo "RESULT ddpgfd hopper_sparse3_demos=$hd hopper_sparse3_nodemos=$hn peg_demos_success=$pd peg_nodemos_success=$pn learner_updates_per_s=$ups"
+echo "learner updates/s on the Hopper shapes: DDPGfD $hdu, DDPG $hnu (mean $hups) vs nets_bench DDPG update alone ${nb:-nan}: $vs"
+echo "RESULT ddpgfd hopper_sparse3_demos=$hd hopper_sparse3_nodemos=$hn peg_demos_success=$pd peg_nodemos_success=$pn learner_updates_per_s=$ups nets_bench_ddpg_updates_per_s=${nb:-nan} learner_vs_nets_bench=$vs"
