@@ -19,9 +19,12 @@ target_compile_definitions(apprentice_version PRIVATE
   APPRENTICE_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   APPRENTICE_MARCH_FLAG="${APPRENTICE_MARCH}")
 
+# The float environment (flush denormals) is its own library so that benchmarks and tests that
+# need nothing else of the runtime can set it too.
+apprentice_library(apprentice_float_environment SOURCES float_environment.cc DEPS ${CMAKE_DL_LIBS})
 apprentice_library(apprentice_runtime
   SOURCES process_options.cc process_main.cc config_check.cc resume.cc control_listener.cc run_config_channel.cc
-  DEPS apprentice_dds apprentice_common apprentice_version CLI11::CLI11)
+  DEPS apprentice_float_environment apprentice_dds apprentice_common apprentice_version CLI11::CLI11)
 
 # provenance.json of a launch (apprentice-ctl provenance): build, host, BLAS, library versions.
 list(GET BLAS_LIBRARIES 0 apprentice_blas_library)

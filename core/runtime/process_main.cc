@@ -11,6 +11,7 @@
 #include "core/common/logging.h"
 #include "core/common/signals.h"
 #include "core/runtime/config_check.h"
+#include "core/runtime/float_environment.h"
 #include "core/runtime/run_config_channel.h"
 #include "core/runtime/version.h"
 
@@ -50,6 +51,7 @@ int BlasThreadsFor(int threads) {
 
 int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body) {
   try {
+    FlushDenormals();
     InitLogging(role, common.log_level);
     InstallTerminationHandlers();
     TerminateWithParent();
