@@ -31,9 +31,12 @@ std::string Closest(const std::string& key, const std::vector<std::string>& cand
 
 std::string RangeText(const KeySpec& s) {
   std::ostringstream out;
-  if (s.min && s.max) out << "[" << *s.min << ", " << *s.max << "]";
-  else if (s.min) out << ">= " << *s.min;
-  else if (s.max) out << "<= " << *s.max;
+  if (s.min && s.max)
+    out << "[" << *s.min << ", " << *s.max << "]";
+  else if (s.min)
+    out << ">= " << *s.min;
+  else if (s.max)
+    out << "<= " << *s.max;
   return out.str();
 }
 
@@ -81,7 +84,8 @@ void RejectUnreadKeys(const Config& config, const std::vector<std::string>& sect
       for (const std::string& r : read)
         if (r.rfind(top + ".", 0) == 0 || r == top) same_section.push_back(r);
       const std::string near = Closest(key, same_section);
-      error = "unknown field '" + key + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)");
+      error =
+          "unknown field '" + key + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)");
     }
     errors.push_back(error);
   }
@@ -115,13 +119,16 @@ SharedSettings ReadSharedSettings(const Config& config) {
   s.domain = config.Get<uint32_t>("dds.domain", 0,
                                   KeyDoc{"DDS domain; trajectory chunks use domain + 1", 0, 231});
   s.demos_path = config.Get<std::string>(
-      "demos.path", "", KeyDoc{"demonstrations (HDF5, D4RL layout) for replay, learner, discriminator"});
-  s.demo_episodes = config.Get<int>("demos.episodes", 0,
-                                    KeyDoc{"use only the first N episodes of demos.path (0: all)", 0});
+      "demos.path", "",
+      KeyDoc{"demonstrations (HDF5, D4RL layout) for replay, learner, discriminator"});
+  s.demo_episodes = config.Get<int>(
+      "demos.episodes", 0, KeyDoc{"use only the first N episodes of demos.path (0: all)", 0});
   s.budget_env_steps = config.Get<uint64_t>(
-      "budget.env_steps", 0, KeyDoc{"the launcher stops the run after this many env steps (0: no limit)"});
+      "budget.env_steps", 0,
+      KeyDoc{"the launcher stops the run after this many env steps (0: no limit)"});
   s.budget_wall_s = config.Get<double>(
-      "budget.wall_s", 0, KeyDoc{"the launcher stops the run after this many seconds (0: no limit)", 0});
+      "budget.wall_s", 0,
+      KeyDoc{"the launcher stops the run after this many seconds (0: no limit)", 0});
   return s;
 }
 

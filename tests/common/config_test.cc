@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "core/common/error.h"
+#include "tests/common/config_error.h"
 
 namespace apprentice {
 namespace {
@@ -70,28 +71,17 @@ TEST(ConfigTest, HashChangesWithContent) {
   EXPECT_NE(a.Hash(), b.Hash());
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kConfig);
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a config error";
-  return "";
-}
-
 TEST(ConfigTest, DeclaredRangesAreCheckedWithAClearMessage) {
   Config c = Config::FromString("learner: {batch_size: -64, gamma: 1.5, lr: .nan, ok: 3}\n", "t.yaml");
   const Config l = c.Section("learner");
   // A negative count is named as such, not as "expected an integer".
-  EXPECT_NE(ErrorOf([&] { l.Get<uint32_t>("batch_size", 256u, {"batch", 1}); }).find("must be >= 0, got -64"),
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { l.Get<uint32_t>("batch_size", 256u, {"batch", 1}); }).find("must be >= 0, got -64"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { l.Get<int>("batch_size", 256, {"batch", 1}); }).find("must be >= 1, got -64"),
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { l.Get<int>("batch_size", 256, {"batch", 1}); }).find("must be >= 1, got -64"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { l.Get<double>("gamma", 0.99, {"discount", 0, 1}); }).find("'learner.gamma': must be <= 1"),
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { l.Get<double>("gamma", 0.99, {"discount", 0, 1}); }).find("'learner.gamma': must be <= 1"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { l.Get<double>("lr", 1e-3); }).find("finite"), std::string::npos);
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { l.Get<double>("lr", 1e-3); }).find("finite"), std::string::npos);
   EXPECT_EQ(l.Get<int>("ok", 1, {"in range", 1, 3}), 3);
   EXPECT_EQ(l.Get<int>("absent", 2, {"the default is not range-checked against the file", 1, 3}), 2);
 }

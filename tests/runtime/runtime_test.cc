@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "core/common/error.h"
+#include "tests/common/config_error.h"
 #include "core/dds/sequence.h"
 #include "core/dds/writer.h"
 #include "core/runtime/config_check.h"
@@ -74,17 +75,6 @@ TEST(RunConfigChannelTest, LateJoinerReadsTheConfig) {
   EXPECT_FALSE(WaitForRunConfig(elsewhere, 300ms));
 }
 
-std::string ConfigErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kConfig);
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a config error";
-  return "";
-}
-
 TEST(ConfigCheckTest, UnreadFieldsAreRejectedWithTheClosestKey) {
   const Config c = Config::FromString(
       "learner: {batch_size: 64, batch_szie: 32, lambda2: 0.1, shaping: {lamda1: 0.2}}\nactor: {envs: 2}\n",
@@ -92,7 +82,7 @@ TEST(ConfigCheckTest, UnreadFieldsAreRejectedWithTheClosestKey) {
   const Config l = c.Section("learner");
   l.Get<int>("batch_size", 256);
   l.Get<float>("shaping.lambda1", 0.0f);
-  const std::string e = ConfigErrorOf([&] {
+  const std::string e = apprentice::testing::ConfigErrorOf([&] {
     RejectUnreadKeys(c, {"learner"}, {{"the on-policy learners", {"learner.lambda2"}}});
   });
   EXPECT_NE(e.find("cfg.yaml"), std::string::npos) << e;
@@ -113,7 +103,7 @@ TEST(ConfigCheckTest, EveryFieldReadPassesAndUnknownSectionsFail) {
   EXPECT_NO_THROW(RejectUnreadKeys(c, {"run", "budget"}));
   EXPECT_NO_THROW(RejectUnknownSections(c));
   const Config bad = Config::FromString("run: {name: r}\nlearnr: {batch_size: 3}\n", "cfg.yaml");
-  EXPECT_NE(ConfigErrorOf([&] { RejectUnknownSections(bad); }).find("unknown section 'learnr' (did you mean 'learner'?)"),
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { RejectUnknownSections(bad); }).find("unknown section 'learnr' (did you mean 'learner'?)"),
             std::string::npos);
 }
 
