@@ -25,7 +25,8 @@
 #   --quiet                no live progress lines
 #   --no-setup             skip scripts/setup.sh (the build must exist)
 # Exit codes: 0 finished (budget reached or Ctrl-C, after a clean stop); 1 a component failed
-# to start or the run failed; 2 usage or a config that a process rejects.
+# to start or the run failed; 2 usage, a config that a process rejects, or a checkpoint that
+# --resume cannot use.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -144,9 +145,12 @@ alive() { kill -0 "${pids[$1]}" 2>/dev/null; }
 check_started() {  # key: fail the launch if the component died at start
   sleep "${2:-1}"
   if ! alive "$1"; then
+    wait "${pids[$1]}" 2>/dev/null
+    local code=$?  # 2: its config, data or checkpoint is bad (e.g. --resume without a checkpoint)
     echo "launch_cluster.sh: the ${roles[$1]} failed to start; last lines of ${logs[$1]}:" >&2
     tail -n 15 "${logs[$1]}" >&2
     stop_all
+    [ "$code" = 2 ] && exit 2
     exit 1
   fi
 }

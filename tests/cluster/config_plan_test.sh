@@ -105,6 +105,15 @@ says "the actor rejects the config"
 [ ! -e "$src/runs/$run" ] || fail "the launcher made runs/$run for a rejected config"
 rm -rf "$src/runs/$run"
 
+# --resume of a run whose checkpoints are missing stops with exit 2 and names the file.
+mkdir -p "$src/runs/$run"
+cp "$default" "$src/runs/$run/config.yaml"
+echo "$run" >"$src/runs/$run/run_name"
+expect 2 "the launcher resuming a run without checkpoints" "$src/scripts/launch_cluster.sh" --no-setup \
+  --resume "runs/$run" --quiet
+says "no replay server checkpoint at 'runs/$run/checkpoints/replay.ckpt'"
+rm -rf "$src/runs/$run"
+
 # configs/README.md holds the schema the binaries print.
 expect 0 "describe_config.sh --check" "$src/scripts/describe_config.sh" --check "$bin"
 
