@@ -4,6 +4,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include <spdlog/spdlog.h>
+
 #include "core/common/error.h"
 #include "core/common/logging.h"
 #include "core/demos/reader.h"
@@ -31,6 +33,8 @@ TableOptions TableOptionsFrom(const Config& c, const std::string& name, uint32_t
   o.beta0 = c.Get<double>("beta0", o.beta0, {"importance-weight exponent β at the start (annealed to 1)", 0, 1});
   o.beta_anneal_batches = c.Get<uint64_t>("beta_anneal_batches", o.beta_anneal_batches,
                                           {"batches over which β rises linearly to 1"});
+  o.max_priority = c.Get<double>("max_priority", o.max_priority,
+                                 {"largest priority an update may set (larger ones are counted and dropped)"});
   o.initial_priority = c.Get<double>("initial_priority", o.initial_priority,
                                      {"priority of a new step before the learner updates it", 0});
   o.demo_bonus = c.Get<double>("demo_bonus", o.demo_bonus, {"ε_D added to demonstration priorities", 0});
@@ -352,11 +356,22 @@ void ReplayService::RequestLoop() {
 void ReplayService::PriorityLoop() {
   dds::Reader<dds::PriorityUpdate> reader(node_);
   dds::Validator<dds::PriorityUpdate> validator(node_.run_id(), Limits(config_), &dds_rejects_);
+  uint64_t invalid_priorities = 0, logged = 0;
+  auto next_log = std::chrono::steady_clock::now();
   while (running_) {
+    // Rejected updates are counted in the stats (<table>.invalid_priority_updates) and logged at
+    // most every 10 s.
+    if (invalid_priorities > logged && std::chrono::steady_clock::now() >= next_log) {
+      spdlog::warn("dropped {} priority updates (unknown keys; non-finite, negative or above max_priority)",
+                   invalid_priorities - logged);
+      logged = invalid_priorities;
+      next_log = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    }
     if (!reader.Wait(milliseconds(100))) continue;
     reader.TakeValid(validator, [&](const dds::PriorityUpdate& s) {
       if (Table* t = table(std::string(dds::GetString(s.table)))) {
-        t->UpdatePriorities(dds::View(s.keys), dds::View(s.priorities));
+        const UpdateResult r = t->UpdatePriorities(dds::View(s.keys), dds::View(s.priorities));
+        invalid_priorities += r.invalid;
       }
     });
   }
@@ -399,6 +414,7 @@ void ReplayService::StatsLoop() {
       extra(s.name + ".beta", s.beta);
       extra(s.name + ".stale_dropped", static_cast<double>(s.stale_dropped));
       extra(s.name + ".rate_limiter_wait_s", s.rate_limiter_wait_s);
+      extra(s.name + ".invalid_priority_updates", static_cast<double>(s.invalid_priority_updates));
     }
     const RateWindow::Rates rates = window.Update(total, std::chrono::steady_clock::now());
     std::vector<std::string> reject_names;

@@ -47,6 +47,9 @@ const TableOptions& CheckOptions(const TableOptions& o) {
   if (o.max_batch_size == 0) bad("max_batch_size must be > 0");
   if (o.max_sequence_length < 2) bad("max_sequence_length must be >= 2");
   if (!(o.demo_bonus >= 0.0) || !std::isfinite(o.demo_bonus)) bad("demo_bonus must be >= 0");
+  if (!(o.max_priority >= o.initial_priority) || !std::isfinite(o.max_priority)) {
+    bad("max_priority must be finite and >= initial_priority");
+  }
   if (!(o.initial_priority > 0.0) || !std::isfinite(o.initial_priority)) {
     bad("initial_priority must be > 0");
   }
@@ -250,7 +253,7 @@ UpdateResult Table::UpdatePriorities(std::span<const uint64_t> keys,
   for (size_t i = 0; i < k; ++i) {
     const uint64_t key = keys[i];
     const double p = priorities[i];
-    if (!std::isfinite(p) || p < 0.0 || key >= storage_->next_key()) {
+    if (!std::isfinite(p) || p < 0.0 || p > options_.max_priority || key >= storage_->next_key()) {
       ++r.invalid;
       continue;
     }

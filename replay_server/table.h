@@ -44,6 +44,9 @@ struct TableOptions {
   double beta0 = 0.4;
   uint64_t beta_anneal_batches = 100'000;
   double initial_priority = 1.0;
+  // Largest raw priority an update may set: larger (and non-finite or negative) ones are counted
+  // as invalid and dropped, so one bad or forged update cannot take over sampling.
+  double max_priority = 1e6;
   double demo_bonus = 1.0;         // ε_D
   uint32_t max_chunk_steps = 1000;
   uint32_t max_batch_size = 1024;

@@ -29,7 +29,7 @@ struct TableStats {
   double rate_limiter_wait_s = 0.0;    // total time spent waiting
   uint64_t priority_updates = 0;       // keys whose priority was applied
   uint64_t evicted_key_updates = 0;    // updates for keys no longer held (ignored)
-  uint64_t invalid_priority_updates = 0;  // unknown keys, non-finite or negative priorities
+  uint64_t invalid_priority_updates = 0;  // unknown keys; non-finite, negative or > max_priority
   double weight_mean = 0.0;   // mean selection weight p^α over live items
   double priority_max = 0.0;  // largest raw priority seen (new items get it)
   double beta = 1.0;          // β of the next batch
