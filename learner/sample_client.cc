@@ -103,6 +103,7 @@ void SampleClient::Reconfigure(const SampleSpec& spec) {
     ready_.pop_front();
   }
   bad_request_.clear();
+  consecutive_bad_requests_ = 0;
 }
 
 NextStatus SampleClient::Next(replay::SampleBatch* out, std::chrono::milliseconds timeout,
@@ -215,22 +216,32 @@ void SampleClient::Loop() {
             break;
           }
           ++counters_.ok;
+          consecutive_bad_requests_ = 0;
           ready_.push_back(std::move(batch));
           cv_.notify_all();
           break;
         }
         case apprentice_msg_SAMPLE_NOT_READY:
           ++counters_.not_ready;
+          consecutive_bad_requests_ = 0;
           break;
         case apprentice_msg_SAMPLE_SHUTTING_DOWN:
           ++counters_.shutting_down;
           backoff = true;  // the server answers at once while it stops: do not spin
           break;
-        default:
-          bad_request_ = std::string(dds::GetString(r.message));
-          if (bad_request_.empty()) bad_request_ = "bad sample request";
-          cv_.notify_all();
+        default: {
+          ++counters_.bad_requests;
+          std::string message(dds::GetString(r.message));
+          if (message.empty()) message = "bad sample request";
+          if (++consecutive_bad_requests_ >= kBadRequestsToFail) {
+            bad_request_ = message;
+            cv_.notify_all();
+          } else {
+            spdlog::warn("sample request {} refused ({}): counted; fatal after {} in a row",
+                         r.request_id, message, kBadRequestsToFail);
+          }
           break;
+        }
       }
     });
     if (backoff) std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -54,6 +54,7 @@ struct SampleClientCounters {
   uint64_t ignored = 0;    // replies to unknown or superseded requests
   uint64_t rejected = 0;   // malformed replies (validation)
   uint64_t shutting_down = 0;
+  uint64_t bad_requests = 0;  // BAD_REQUEST replies (fatal only kBadRequestsToFail in a row)
   uint64_t replies_seen = 0;  // every reply on the topic (any requester)
   uint64_t in_flight = 0;  // now: requests awaiting a reply
   uint64_t ready = 0;      // now: batches waiting to be taken
@@ -61,6 +62,11 @@ struct SampleClientCounters {
 };
 
 enum class NextStatus { kOk, kTimeout, kBadRequest, kClosed };
+
+// A replay server that cannot serve the learner's requests (a table or dims mismatch) answers
+// every one with BAD_REQUEST; one BAD_REQUEST among good replies is a stray or forged sample and
+// is counted, not fatal. Next() reports kBadRequest after this many in a row.
+inline constexpr int kBadRequestsToFail = 3;
 
 class SampleClient {
  public:
@@ -100,6 +106,7 @@ class SampleClient {
   std::deque<replay::SampleBatch> ready_;
   std::deque<replay::SampleBatch> free_;
   std::string bad_request_;
+  int consecutive_bad_requests_ = 0;
   SampleClientCounters counters_;
   double wait_s_ = 0;
   uint64_t next_request_id_ = 1;

@@ -6,6 +6,8 @@
 #include <thread>
 
 #include "core/dds/node.h"
+#include "core/dds/reader.h"
+#include "core/dds/sequence.h"
 #include "core/dds/writer.h"
 #include "learner/sample_client.h"
 #include "replay_server/replay_service.h"
@@ -114,6 +116,68 @@ TEST(SampleClient, NotReadyThenBatchesWithBoundedPrefetch) {
   client.Reconfigure(longer);
   ASSERT_EQ(client.Next(&batch, 3s), NextStatus::kOk);
   EXPECT_EQ(batch.sequence_length, 5u);
+  client.Close();
+  service.Stop();
+}
+
+// One BAD_REQUEST that answers the learner's own request id but comes from another participant
+// (a stray or forged reply) is counted, never fatal: the learner goes on sampling.
+TEST(SampleClient, ASingleForgedBadRequestIsCountedNotFatal) {
+  const std::string run = apprentice::testing::UniqueRunId("learner-sc-forged");
+  dds::Node server_node({0, run, "replay-0"});
+  replay::ReplayService service(server_node, ServiceConfig());
+  service.Start();
+  dds::Node actor_node({0, run, "actor-0"});
+  dds::Writer<dds::TrajectoryChunk> chunks(actor_node);
+  dds::Node node({0, run, "learner-0"});
+  SampleClient client(node, Options(), Spec());
+  ASSERT_TRUE(chunks.WaitForReaders(1, 5s));
+  apprentice::testing::ChunkBuilder chunk;
+  for (uint64_t e = 0; e < 4; ++e) {
+    dds::TrajectoryChunk& c = chunk.Build(static_cast<float>(e), true);
+    c.episode_id = e;
+    chunks.Write(c);
+  }
+  replay::SampleBatch batch;
+  NextStatus st = NextStatus::kTimeout;
+  for (int i = 0; i < 100 && st != NextStatus::kOk; ++i) st = client.Next(&batch, 100ms);
+  ASSERT_EQ(st, NextStatus::kOk);
+
+  // The forger reads the learner's requests and answers each of the next ones BAD_REQUEST.
+  dds::Node forger_node({0, run, "intruder-0"});
+  dds::Reader<dds::SampleRequest> requests(forger_node);
+  dds::Writer<dds::SampleReply> replies(forger_node);
+  ASSERT_TRUE(replies.WaitForReaders(1, 5s));
+  int forged = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (forged < kBadRequestsToFail - 1 && std::chrono::steady_clock::now() < deadline) {
+    requests.Wait(100ms);
+    requests.Take([&](const dds::SampleRequest& r) {
+      if (forged >= kBadRequestsToFail - 1 || dds::GetString(r.header.sender_id) != "learner-0") return;
+      dds::SampleReply reply{};
+      reply.request_id = r.request_id;
+      dds::SetString(reply.requester_id, "learner-0");
+      reply.status = apprentice_msg_SAMPLE_BAD_REQUEST;
+      dds::SetString(reply.message, "forged");
+      replies.Write(reply);
+      ++forged;
+    });
+    ASSERT_NE(client.Next(&batch, 50ms), NextStatus::kBadRequest);
+  }
+  ASSERT_EQ(forged, kBadRequestsToFail - 1);
+  const uint64_t ok_before = client.counters().ok;
+  int ok_after = 0;
+  for (int i = 0; i < 20; ++i) {
+    const NextStatus next = client.Next(&batch, 200ms);
+    ASSERT_NE(next, NextStatus::kBadRequest);
+    ok_after += next == NextStatus::kOk ? 1 : 0;
+  }
+  EXPECT_GE(ok_after, 10) << "the learner stopped getting batches after the forged replies";
+  const SampleClientCounters c = client.counters();
+  EXPECT_GT(c.ok, ok_before);
+  // Each forged reply either came first (a counted BAD_REQUEST) or after the server's own answer
+  // (a reply to a request no longer in flight: ignored).
+  EXPECT_GE(c.bad_requests + c.ignored, static_cast<uint64_t>(forged));
   client.Close();
   service.Stop();
 }
