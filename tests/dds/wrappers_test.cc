@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <future>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -59,16 +60,22 @@ TEST(DdsWrappersTest, WaitTimesOutWithoutData) {
 TEST(DdsWrappersTest, CloseWakesAWaitingThread) {
   Node node({0, testing::UniqueRunId("close"), "x"});
   Reader<Control> reader(node);
-  std::atomic<bool> returned{false};
-  std::thread waiter([&] {
-    EXPECT_FALSE(reader.Wait(30s));
-    returned = true;
+  std::promise<void> started;
+  auto waiter = std::async(std::launch::async, [&] {
+    started.set_value();
+    return reader.Wait(30s);
   });
-  std::this_thread::sleep_for(50ms);
+  started.get_future().wait();
+  // The call has started and not returned: it is waiting (nothing else could end it).
+  ASSERT_EQ(waiter.wait_for(20ms), std::future_status::timeout);
+  const auto t0 = std::chrono::steady_clock::now();
   reader.Close();
-  waiter.join();
-  EXPECT_TRUE(returned);
+  ASSERT_EQ(waiter.wait_for(10s), std::future_status::ready) << "Close() did not end the wait";
+  EXPECT_FALSE(waiter.get());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
+  const auto t1 = std::chrono::steady_clock::now();
   EXPECT_FALSE(reader.Wait(10s));  // closed readers return at once
+  EXPECT_LT(std::chrono::steady_clock::now() - t1, 5s);
 }
 
 // Wake() ends one wait early (the learner's sample loop relies on it to send the next request as
@@ -77,17 +84,16 @@ TEST(DdsWrappersTest, WakeEndsOneWaitAndIsConsumed) {
   Node node({0, testing::UniqueRunId("wake"), "x"});
   Reader<Control> reader(node);
   Writer<Control> writer(node);
-  std::atomic<bool> returned{false};
-  const auto start = std::chrono::steady_clock::now();
-  std::thread waiter([&] {
-    EXPECT_FALSE(reader.Wait(30s));  // no data: false, as after a timeout
-    returned = true;
+  std::promise<void> started;
+  auto waiter = std::async(std::launch::async, [&] {
+    started.set_value();
+    return reader.Wait(30s);
   });
-  std::this_thread::sleep_for(50ms);
+  started.get_future().wait();
+  ASSERT_EQ(waiter.wait_for(20ms), std::future_status::timeout);  // started, still waiting
   reader.Wake();
-  waiter.join();
-  EXPECT_TRUE(returned);
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 20s);
+  ASSERT_EQ(waiter.wait_for(10s), std::future_status::ready) << "Wake() did not end the wait";
+  EXPECT_FALSE(waiter.get());  // no data: false, as after a timeout
   const auto again = std::chrono::steady_clock::now();
   EXPECT_FALSE(reader.Wait(200ms));  // the wake was used up: this one runs to its timeout
   EXPECT_GE(std::chrono::steady_clock::now() - again, 190ms);

@@ -65,13 +65,27 @@ TEST(QueueTableTest, StaleStepsAreDroppedAndCounted) {
   EXPECT_EQ(q.Stats().stale_dropped, 4u);
 }
 
+// True once `waits` Sample calls have had to wait (a call is counted when its wait starts),
+// within 10 s.
+bool WaitsReach(QueueTable& q, uint64_t waits) {
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (q.Stats().rate_limiter_waits < waits) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(1ms);
+  }
+  return true;
+}
+
 TEST(QueueTableTest, SampleWaitsForInsertAndCloseCancels) {
   QueueTable q(Options());
+  const uint64_t waits_before = q.Stats().rate_limiter_waits;
   auto waiter = std::async(std::launch::async, [&] {
     SampleBatch b;
     return q.Sample(Spec(4, 3, 10s), 0, 0, &b);
   });
-  std::this_thread::sleep_for(30ms);
+  // Insert only once the sampler is waiting (counted when its wait starts).
+  ASSERT_TRUE(WaitsReach(q, waits_before + 1));
+  EXPECT_EQ(waiter.wait_for(0ms), std::future_status::timeout);
   auto c = MakeChunk(2, 1, 2, 0);
   q.Insert(c.view());
   ASSERT_EQ(waiter.wait_for(5s), std::future_status::ready);
@@ -80,7 +94,8 @@ TEST(QueueTableTest, SampleWaitsForInsertAndCloseCancels) {
     SampleBatch b;
     return q.Sample(Spec(4, 3, 30s), 0, 0, &b);
   });
-  std::this_thread::sleep_for(30ms);
+  ASSERT_TRUE(WaitsReach(q, waits_before + 2));
+  EXPECT_EQ(closed.wait_for(0ms), std::future_status::timeout);
   q.Close();
   ASSERT_EQ(closed.wait_for(5s), std::future_status::ready);
   EXPECT_EQ(closed.get(), Status::kClosed);

@@ -213,6 +213,17 @@ TableOptions LimitedOptions() {
   return o;
 }
 
+// True once `waits` calls have had to wait for the rate limiter (a call is counted when its wait
+// starts), within 10 s: the other side acts only once a call is known to be waiting.
+bool WaitsReach(Table& table, uint64_t waits) {
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (table.Stats().rate_limiter_waits < waits) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(1ms);
+  }
+  return true;
+}
+
 TEST(TableTest, SampleBlocksUntilEnoughInsertsThenReleases) {
   Table table(LimitedOptions());
   SampleBatch batch;
@@ -229,9 +240,7 @@ TEST(TableTest, SampleBlocksUntilEnoughInsertsThenReleases) {
   });
   // Insert only once the sampler is waiting (its wait is counted when it starts), however late
   // a loaded machine schedules it.
-  const auto until = std::chrono::steady_clock::now() + 5s;
-  while (table.Stats().rate_limiter_waits < 2 && std::chrono::steady_clock::now() < until)
-    std::this_thread::sleep_for(1ms);
+  ASSERT_TRUE(WaitsReach(table, 2));
   auto chunk = MakeChunk(2, 1, 4, 0);
   inserted = true;
   ASSERT_EQ(table.Insert(chunk.view(), 100ms).status, Status::kOk);
@@ -255,7 +264,9 @@ TEST(TableTest, InsertBlocksWhenAheadOfSamplesThenReleases) {
   EXPECT_EQ(r.status, Status::kRejected);
   EXPECT_EQ(r.reason, RejectReason::kRateLimited);
   auto inserter = std::async(std::launch::async, [&] { return table.Insert(c.view(), 10s).status; });
-  std::this_thread::sleep_for(30ms);
+  // Sample only once the inserter is waiting (its wait is counted when it starts), however late
+  // a loaded machine schedules it.
+  ASSERT_TRUE(WaitsReach(table, 2));
   EXPECT_EQ(inserter.wait_for(0ms), std::future_status::timeout);  // still blocked
   SampleBatch batch;
   ASSERT_EQ(table.Sample(Spec(2), &batch), Status::kOk);           // diff 5
@@ -270,7 +281,8 @@ TEST(TableTest, CloseCancelsPendingCalls) {
     SampleBatch b;
     return table.Sample(Spec(2, 2, 0, 30s), &b);
   });
-  std::this_thread::sleep_for(30ms);
+  ASSERT_TRUE(WaitsReach(table, 1));  // the sampler waits (an empty table)
+  EXPECT_EQ(sampler.wait_for(0ms), std::future_status::timeout);
   const auto t0 = std::chrono::steady_clock::now();
   table.Close();
   ASSERT_EQ(sampler.wait_for(5s), std::future_status::ready);
