@@ -91,6 +91,7 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
   dds::Node node({0, f.run, "fake-learner"});
   dds::Reader<dds::TrajectoryChunk> chunks(node);
   dds::Writer<dds::PolicyWeights> weights(node);
+  dds::Reader<dds::ActorStats> stats(node);
   dds::ValidationLimits limits;
   limits.obs_dim = 4;
   limits.act_dim = 1;
@@ -116,12 +117,31 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
   };
   ASSERT_TRUE(collect_until(0, 4)) << "no chunks from the actor before weights";
 
-  // Weights of another network are ignored: the actor keeps acting as before.
+  // Weights of another network are ignored: the actor counts the rejection (its stats'
+  // rejected_samples) and keeps acting as before. The next weights are written only once the
+  // actor has reported the rejection: the weights topic keeps the last sample only, so v1
+  // written earlier could replace v5 before the actor ever read it.
   auto wrong = f.MakePolicy(1, {8, 8});
   WeightsMessage wrong_msg(wrong, 5);
   weights.Write(wrong_msg.msg);
+  double actor_rejects = -1;
+  uint64_t acting_version = 0;
+  const auto stats_deadline = std::chrono::steady_clock::now() + 20s;
+  while (actor_rejects < 1 && std::chrono::steady_clock::now() < stats_deadline) {
+    if (!stats.Wait(100ms)) continue;
+    stats.Take([&](const dds::ActorStats& s) {
+      for (const auto& e : dds::View(s.extra)) {
+        if (std::string(dds::GetString(e.name)) == "rejected_samples") actor_rejects = e.value;
+      }
+      acting_version = s.policy_version;
+    });
+  }
+  EXPECT_EQ(actor_rejects, 1.0) << "the actor did not report rejecting the other network's weights";
+  EXPECT_EQ(acting_version, 0u) << "the actor adopted weights of another layout";
+  const size_t before_v1 = got.size();
+  ASSERT_TRUE(collect_until(0, 2)) << "no chunks from the actor after the rejected weights";
+  for (size_t i = before_v1; i < got.size(); ++i) EXPECT_EQ(got[i].version, 0u);
   auto p1 = f.MakePolicy(11), p2 = f.MakePolicy(22);
-  std::this_thread::sleep_for(300ms);
   WeightsMessage m1(p1, 1);
   weights.Write(m1.msg);
   ASSERT_TRUE(collect_until(1, 4)) << "no chunks with policy v1";
