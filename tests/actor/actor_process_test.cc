@@ -46,7 +46,8 @@ struct Fixture {
   }
   policy::ActingPolicy MakePolicy(uint64_t seed, std::vector<int> hidden = {16, 16}) {
     Config c = config;
-    c.ApplyOverride("policy.hidden=[" + std::to_string(hidden[0]) + ", " + std::to_string(hidden[1]) + "]");
+    c.ApplyOverride("policy.hidden=[" + std::to_string(hidden[0]) + ", " +
+                    std::to_string(hidden[1]) + "]");
     auto spec = envs::MakeEnv("inverted-pendulum")->spec();
     policy::ActingPolicy p(policy::ReadPolicyConfig(c, spec), seed);
     // Initial DDPG heads output ~0 whatever the seed; spread the weights so policies differ.
@@ -60,7 +61,8 @@ struct Fixture {
 struct WeightsMessage {
   nets::FlatWeights flat;
   dds::PolicyWeights msg{};
-  WeightsMessage(const policy::ActingPolicy& p, uint64_t version) : flat(nets::ExportWeights(p.parameters())) {
+  WeightsMessage(const policy::ActingPolicy& p, uint64_t version)
+      : flat(nets::ExportWeights(p.parameters())) {
     msg.version = version;
     msg.layout_hash = flat.layout_hash;
     msg.layout = flat.layout.data();
@@ -97,7 +99,8 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
   limits.act_dim = 1;
   dds::RejectCounters rejects;
   dds::Validator<dds::TrajectoryChunk> validator(f.run, limits, &rejects);
-  ChildProcess actor(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--id", "actor-0"});
+  ChildProcess actor(APPRENTICE_ACTOR,
+                     {"--config", f.config_path, "--set", "run.name=" + f.run, "--id", "actor-0"});
 
   std::vector<ReceivedChunk> got;
   auto collect_until = [&](uint64_t version, size_t count) {
@@ -107,9 +110,9 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
       if (!chunks.Wait(100ms)) continue;
       chunks.TakeValid(validator, [&](const dds::TrajectoryChunk& c) {
         auto span = [](auto s) { return std::vector(s.begin(), s.end()); };
-        got.push_back({c.policy_version, c.env_index, span(dds::View(c.observations)), span(dds::View(c.actions)),
-                       span(dds::View(c.boundary_next_observations)), span(dds::View(c.step_flags)),
-                       span(dds::View(c.boundary_steps))});
+        got.push_back({c.policy_version, c.env_index, span(dds::View(c.observations)),
+                       span(dds::View(c.actions)), span(dds::View(c.boundary_next_observations)),
+                       span(dds::View(c.step_flags)), span(dds::View(c.boundary_steps))});
         if (c.policy_version == version) ++n;
       });
     }
@@ -179,7 +182,8 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
     auto it = previous.find(c.env);
     if (it != previous.end()) {
       const ReceivedChunk& p = *it->second;
-      const bool ended = p.flags.back() & (apprentice_msg_kStepTerminated | apprentice_msg_kStepTruncated);
+      const bool ended =
+          p.flags.back() & (apprentice_msg_kStepTerminated | apprentice_msg_kStepTruncated);
       const std::vector<float> last_next(p.next_boundary.end() - 4, p.next_boundary.end());
       const std::vector<float> first(c.obs.begin(), c.obs.begin() + 4);
       if (!ended) {
@@ -235,8 +239,9 @@ TEST(ActorProcessTest, EvaluationIsNoiseFreeAndReproducible) {
 
   uint64_t version = m.msg.version;
   for (int attempt = 0; attempt < 2; ++attempt) {  // two evaluator processes: same results
-    ChildProcess evaluator(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--eval",
-                                              "--id", "evaluator-" + std::to_string(attempt)});
+    ChildProcess evaluator(APPRENTICE_ACTOR,
+                           {"--config", f.config_path, "--set", "run.name=" + f.run, "--eval",
+                            "--id", "evaluator-" + std::to_string(attempt)});
     // The evaluator may get the (transient-local) weights before its episode writer matched our
     // reader and evaluate each version once: if a round went missing, publish the same
     // parameters again as the next version. Every round of them must give the same returns.
@@ -272,11 +277,13 @@ TEST(ActorProcessTest, EvaluationIsNoiseFreeAndReproducible) {
 TEST(ActorProcessTest, WaitsForAReplayServerBeforeStepping) {
   Fixture f;
   {
-    ChildProcess lonely(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--set",
-                                           "actor.wait_for_replay_s=1", "--id", "actor-lonely"});
+    ChildProcess lonely(APPRENTICE_ACTOR,
+                        {"--config", f.config_path, "--set", "run.name=" + f.run, "--set",
+                         "actor.wait_for_replay_s=1", "--id", "actor-lonely"});
     EXPECT_EQ(lonely.Wait(30s), 1) << "an actor without a replay server should give up with exit 1";
   }
-  ChildProcess actor(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--id", "actor-0"});
+  ChildProcess actor(APPRENTICE_ACTOR,
+                     {"--config", f.config_path, "--set", "run.name=" + f.run, "--id", "actor-0"});
   std::this_thread::sleep_for(1500ms);  // the actor is up and waiting (or still starting: the same)
   dds::Node node({0, f.run, "fake-replay"});
   dds::Reader<dds::TrajectoryChunk> chunks(node);

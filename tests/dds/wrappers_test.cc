@@ -138,8 +138,10 @@ TEST(DdsWrappersTest, StreamKindBlocksThenTimesOutWhenReaderIsFull) {
   QosOptions tight;
   tight.stream_max_samples = 4;
   tight.max_blocking = 200ms;
-  Reader<TrajectoryChunk> reader(node, TopicTraits<TrajectoryChunk>::kName, TopicKind::kStream, tight);
-  Writer<TrajectoryChunk> writer(node, TopicTraits<TrajectoryChunk>::kName, TopicKind::kStream, tight);
+  Reader<TrajectoryChunk> reader(node, TopicTraits<TrajectoryChunk>::kName, TopicKind::kStream,
+                                 tight);
+  Writer<TrajectoryChunk> writer(node, TopicTraits<TrajectoryChunk>::kName, TopicKind::kStream,
+                                 tight);
   ASSERT_TRUE(writer.WaitForReaders(1, 5s));
   testing::ChunkBuilder b;
   int ok = 0, timeouts = 0;
@@ -184,7 +186,8 @@ TEST(DdsWrappersTest, TakeReusesItsBuffersAcrossSampleSizes) {
   }
   EXPECT_EQ(lengths, steps);
   for (size_t i = 0; i < steps.size() && i < last_obs.size(); ++i)
-    EXPECT_FLOAT_EQ(last_obs[i], static_cast<float>(i) + 0.001f * static_cast<float>(steps[i] * 11 - 1));
+    EXPECT_FLOAT_EQ(last_obs[i],
+                    static_cast<float>(i) + 0.001f * static_cast<float>(steps[i] * 11 - 1));
 }
 
 TEST(DdsWrappersTest, ListenDeliversEverythingInOrderUntilStopped) {
@@ -203,7 +206,8 @@ TEST(DdsWrappersTest, ListenDeliversEverythingInOrderUntilStopped) {
     seqs.push_back(c.header.seq);
     if (c.header.seq == 7) throw std::runtime_error("counted, not fatal");
   });
-  for (int i = 1; i < 100; ++i) ASSERT_EQ(writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
+  for (int i = 1; i < 100; ++i)
+    ASSERT_EQ(writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
   const auto deadline = std::chrono::steady_clock::now() + 5s;
   for (;;) {
     {
@@ -224,7 +228,8 @@ TEST(DdsWrappersTest, ListenDeliversEverythingInOrderUntilStopped) {
   size_t taken = 0;
   const auto until = std::chrono::steady_clock::now() + 5s;
   while (taken == 0 && std::chrono::steady_clock::now() < until)
-    if (reader.Wait(100ms)) taken += reader.Take([](const TrajectoryChunk& c) { EXPECT_EQ(c.header.seq, 101u); });
+    if (reader.Wait(100ms))
+      taken += reader.Take([](const TrajectoryChunk& c) { EXPECT_EQ(c.header.seq, 101u); });
   EXPECT_EQ(taken, 1u);
   std::lock_guard lock(mutex);
   EXPECT_EQ(seqs.size(), 100u);
@@ -244,7 +249,8 @@ TEST(DdsWrappersTest, BatchingWriterFlushesAndOtherWritersStillSendEachWrite) {
   ASSERT_TRUE(chunk_writer.WaitForReaders(1, 5s));
   ASSERT_TRUE(control_writer.WaitForReaders(1, 5s));
   testing::ChunkBuilder b;
-  for (int i = 0; i < 10; ++i) ASSERT_EQ(chunk_writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
+  for (int i = 0; i < 10; ++i)
+    ASSERT_EQ(chunk_writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
   chunk_writer.Flush();
   auto c = testing::MakeControl(apprentice_msg_CONTROL_PAUSE);
   ASSERT_EQ(control_writer.Write(c), WriteResult::kOk);

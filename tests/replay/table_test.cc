@@ -1,17 +1,16 @@
 #include "replay_server/table.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <future>
 #include <map>
 #include <thread>
-
-#include <unistd.h>
-#include <cstdio>
 
 #include "core/common/error.h"
 #include "tests/replay/test_util.h"
@@ -74,7 +73,7 @@ TEST(TableTest, ImportanceWeightsMatchHandComputedValues) {
 TEST(TableTest, DemoBonusAndMixtureProbabilities) {
   const auto demos = MakeDemos(2, 1, 1, 2);  // keys 0, 1
   Table table(Options(), &demos);
-  auto chunk = MakeChunk(2, 1, 2, 0);        // keys 2, 3
+  auto chunk = MakeChunk(2, 1, 2, 0);  // keys 2, 3
   ASSERT_EQ(table.Insert(chunk.view(), 100ms).status, Status::kOk);
   const uint64_t keys[] = {0, 1, 2, 3};
   const float priorities[] = {0.5f, 1.5f, 1.0f, 3.0f};
@@ -106,8 +105,8 @@ TEST(TableTest, DemoBonusAndMixtureProbabilities) {
 TEST(TableTest, SampledSequencesRespectEpisodeEnds) {
   Table table(Options());
   // Steps 0..9: terminated at 3, truncated at 7.
-  auto chunk = MakeChunk(2, 1, 10, 0, true, {{3, step_flags::kTerminated},
-                                             {7, step_flags::kTruncated}});
+  auto chunk =
+      MakeChunk(2, 1, 10, 0, true, {{3, step_flags::kTerminated}, {7, step_flags::kTruncated}});
   ASSERT_EQ(table.Insert(chunk.view(), 100ms).status, Status::kOk);
   SampleBatch batch;
   ASSERT_EQ(table.Sample(Spec(512, 6), &batch), Status::kOk);  // n = 5
@@ -263,13 +262,14 @@ TEST(TableTest, InsertBlocksWhenAheadOfSamplesThenReleases) {
   InsertResult r = table.Insert(c.view(), 30ms);                // diff would be 8
   EXPECT_EQ(r.status, Status::kRejected);
   EXPECT_EQ(r.reason, RejectReason::kRateLimited);
-  auto inserter = std::async(std::launch::async, [&] { return table.Insert(c.view(), 10s).status; });
+  auto inserter =
+      std::async(std::launch::async, [&] { return table.Insert(c.view(), 10s).status; });
   // Sample only once the inserter is waiting (its wait is counted when it starts), however late
   // a loaded machine schedules it.
   ASSERT_TRUE(WaitsReach(table, 2));
   EXPECT_EQ(inserter.wait_for(0ms), std::future_status::timeout);  // still blocked
   SampleBatch batch;
-  ASSERT_EQ(table.Sample(Spec(2), &batch), Status::kOk);           // diff 5
+  ASSERT_EQ(table.Sample(Spec(2), &batch), Status::kOk);  // diff 5
   ASSERT_EQ(inserter.wait_for(5s), std::future_status::ready);
   EXPECT_EQ(inserter.get(), Status::kOk);
   EXPECT_EQ(table.Stats().rejects[static_cast<int>(RejectReason::kRateLimited)], 1u);
@@ -383,7 +383,8 @@ TEST(TableMemoryTest, ResidentMemoryPerTransitionWithinTarget) {
     chunk.episode_id = i;
     ASSERT_EQ(table->Insert(chunk.view(), std::chrono::milliseconds(10)).status, Status::kOk);
   }
-  const double insert_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double insert_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const size_t after = ResidentBytes();
   const double raw = 11 * 4 + 3 * 4 + 4 + 4 + 1;
   const double ratio = static_cast<double>(after - before) / capacity / raw;
@@ -397,11 +398,13 @@ TEST(TableMemoryTest, ResidentMemoryPerTransitionWithinTarget) {
     ASSERT_EQ(table->Sample(spec, &batch), Status::kOk);
     ++batches;
   }
-  const double sample_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  std::printf("memory ratio %.3f (%.1f bytes/transition, raw %.0f); %.2fM inserts/s; "
-              "%.0f batches/s of 256 x 11\n",
-              ratio, (after - before) / static_cast<double>(capacity), raw,
-              capacity / insert_s / 1e6, batches / sample_s);
+  const double sample_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  std::printf(
+      "memory ratio %.3f (%.1f bytes/transition, raw %.0f); %.2fM inserts/s; "
+      "%.0f batches/s of 256 x 11\n",
+      ratio, (after - before) / static_cast<double>(capacity), raw, capacity / insert_s / 1e6,
+      batches / sample_s);
   EXPECT_LE(ratio, 1.3);
 }
 
