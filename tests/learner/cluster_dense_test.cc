@@ -47,7 +47,7 @@ learner:
   dds::Node node({0, c.run(), "test-observer"});
   testing::StartCluster(c, 1);
   Observed o;
-  // Stops at return 500 (about 60 s here); the long cap is for a loaded machine, where the
+  // Stops at return 500 (15–20 s here); the long cap is for a loaded machine, where the
   // learner gets fewer updates per second of wall clock.
   const double wall = testing::Watch(node, o, 240s, [](const Observed& o) {
     return o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; }) >= 500;
@@ -56,8 +56,11 @@ learner:
   testing::Report("dense_inverted_pendulum_td3", o, wall, best);
   EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
   EXPECT_TRUE(std::filesystem::exists(c.dir() / "checkpoints" / "learner.ckpt"));
-  // Random actions keep the pole up for about 5–10 steps; a learning loop gets far beyond.
-  EXPECT_GE(best, 100.0) << c.Logs();
+  // The goal itself: random actions keep the pole up for about 5–10 steps, and 500 of the
+  // 1000 steps is far beyond what anything but a learned policy holds. Measured on a loaded
+  // 2-core machine (learner_cluster_dense_test, 2 runs): the best round reached 1000 after
+  // 15.1 s and 17.4 s (19.5k and 21.6k env steps); earlier runs of this test 9–14 s.
+  EXPECT_GE(best, 500.0) << c.Logs();
   EXPECT_GT(o.policy_version, 1u);
 }
 
