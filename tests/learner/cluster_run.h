@@ -6,10 +6,10 @@
 #include <cmath>
 #include <thread>
 
-#include "core/demos/writer.h"
-#include "core/envs/registry.h"
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
+#include "core/demos/writer.h"
+#include "core/envs/registry.h"
 #include "tests/learner/cluster.h"
 
 namespace apprentice::learner::testing {
@@ -50,9 +50,9 @@ inline double Watch(dds::Node& node, Observed& o, std::chrono::seconds limit, Do
     });
     if (Clock::now() - last_print > 10s) {
       last_print = Clock::now();
-      std::cout << "t=" << std::chrono::duration<double>(last_print - start).count() << "s env_steps=" << o.env_steps
-                << " updates=" << o.updates << " v" << o.policy_version << " rounds=" << o.eval.rounds.size()
-                << std::endl;
+      std::cout << "t=" << std::chrono::duration<double>(last_print - start).count()
+                << "s env_steps=" << o.env_steps << " updates=" << o.updates << " v"
+                << o.policy_version << " rounds=" << o.eval.rounds.size() << std::endl;
     }
     if (done(o)) break;
   }
@@ -60,10 +60,22 @@ inline double Watch(dds::Node& node, Observed& o, std::chrono::seconds limit, Do
 }
 
 inline void Report(const char* name, const Observed& o, double wall, double best) {
-  std::cout << "RESULT " << name << ": best_eval=" << best << " env_steps=" << o.env_steps << " updates=" << o.updates
-            << " wall_s=" << wall << " updates_per_s=" << (o.stats ? o.updates_per_s_sum / o.stats : 0)
-            << " sample_wait=" << (o.stats ? o.wait_fraction_sum / o.stats : 0) << " versions=" << o.policy_version
-            << std::endl;
+  std::cout << "RESULT " << name << ": best_eval=" << best << " env_steps=" << o.env_steps
+            << " updates=" << o.updates << " wall_s=" << wall
+            << " updates_per_s=" << (o.stats ? o.updates_per_s_sum / o.stats : 0)
+            << " sample_wait=" << (o.stats ? o.wait_fraction_sum / o.stats : 0)
+            << " versions=" << o.policy_version << std::endl;
+}
+
+// One line per evaluated policy version: its episodes and mean figures.
+inline void PrintRounds(const Observed& o) {
+  for (const auto& [v, r] : o.eval.rounds) {
+    if (r.episodes == 0) continue;
+    std::cout << "eval v" << v << ": episodes=" << r.episodes << " dense=" << r.dense / r.episodes
+              << " sparse=" << r.sparse / r.episodes << " success=" << r.success / r.episodes
+              << "\n";
+  }
+  std::cout << std::flush;
 }
 
 inline void StartCluster(Cluster& c, int actors) {

@@ -1,10 +1,12 @@
 // DDPGfD over the real cluster on mountaincar-sparse1 (+1 only at the goal, 200 steps) with a
-// small scripted demonstration file made here: the evaluation must reach the goal. A random
-// policy practically never does.
-#include "core/demos/writer.h"
-#include "core/envs/registry.h"
+// small scripted demonstration file made here: the evaluation must reach the goal and keep it
+// while the learner goes on learning from collected data. Two runs to compare: the same run
+// without demonstrations (the control: it never reaches the goal) and one that stops when the
+// demo-only pretraining ends (what the demonstrations alone give).
 #include <gtest/gtest.h>
 
+#include "core/demos/writer.h"
+#include "core/envs/registry.h"
 #include "tests/learner/cluster_run.h"
 
 namespace apprentice::learner {
@@ -50,24 +52,28 @@ std::string WriteMountainCarDemos(const std::filesystem::path& dir, int episodes
   return path;
 }
 
-TEST(Cluster, SparseMountainCarLearnsWithDemonstrations) {
-  Cluster setup("learner-mc-demos", "");
-  int successes = 0;
-  const std::string demos = WriteMountainCarDemos(setup.dir(), 10, &successes);
-  ASSERT_EQ(successes, 10) << "the scripted demonstrator should always reach the goal";
-  setup.Keep();  // the demo file lives in its directory
-  Cluster c("learner-mc", "dds: {domain: 0}\n"
-                          "task: {name: mountaincar-sparse1}\n"
-                          "algorithm: ddpgfd\n"
-                          "demos: {path: " + demos + "}\n" + R"(
+// The runs compared. kDdpgfd: DDPGfD from the demonstrations. kDemosOnly: the same, but the
+// learner stops after its demo-only pretraining (max_updates 1): what the demonstrations alone
+// give (behaviour cloning with the Q-filter, and a critic, on demo batches; no collected data),
+// evaluated over 20 episodes. kNoDemos: the same network, noise, replay and learner without
+// demonstrations (DDPG with n-step returns and PER, no pretraining, no BC loss).
+enum class Mode { kDdpgfd, kDemosOnly, kNoDemos };
+
+std::string MountainCarConfig(Mode mode, const std::string& demos) {
+  const bool fd = mode != Mode::kNoDemos;
+  std::string yaml = "dds: {domain: 0}\ntask: {name: mountaincar-sparse1}\n";
+  yaml += fd ? "algorithm: ddpgfd\ndemos: {path: " + demos + "}\n" : "algorithm: ddpg\n";
+  yaml += R"(
 policy: {hidden: [64, 64], normalise_observations: true}
 actor: {envs: 4, chunk_length: 20, noise: {type: gaussian, scale: 0.2}}
-evaluator: {episodes: 5}
-replay:
+)";
+  yaml += mode == Mode::kDemosOnly ? "evaluator: {episodes: 20}\n" : "evaluator: {episodes: 5}\n";
+  yaml += R"(replay:
   obs_dim: 2
   act_dim: 1
-  demos: )" + demos + R"(
-  max_request_wait_ms: 500
+)";
+  if (fd) yaml += "  demos: " + demos + "\n";
+  yaml += R"(  max_request_wait_ms: 500
   tables:
     prioritized:
       capacity: 100000
@@ -80,6 +86,8 @@ replay:
       max_batch_size: 256
       max_sequence_length: 11
 learner:
+  table: prioritized
+  send_priorities: true
   batch_size: 64
   n_step: 10
   gamma: 0.99
@@ -88,25 +96,115 @@ learner:
   critic: {hidden: [64, 64]}
   actor_lr: 1e-3
   critic_lr: 1e-3
-  min_demo_fraction: 0.25
-  pretrain: {steps: 1500, actor: true}
-  bc: {weight: 1.0, q_filter: true}
   publish_every: 100
   checkpoint: {every_s: 0}
-)");
+)";
+  yaml += fd ? "  min_demo_fraction: 0.25\n  pretrain: {steps: 1500, actor: true}\n"
+               "  bc: {weight: 1.0, q_filter: true}\n"
+             : "  min_demo_fraction: 0\n  pretrain: {steps: 0}\n  bc: {weight: 0}\n";
+  if (mode == Mode::kDemosOnly) yaml += "  max_updates: 1\n";
+  return yaml;
+}
+
+double Success(const EvalTracker::Round& r) { return r.success; }
+
+TEST(Cluster, SparseMountainCarLearnsWithDemonstrations) {
+  Cluster setup("learner-mc-demos", "");
+  int successes = 0;
+  const std::string demos = WriteMountainCarDemos(setup.dir(), 10, &successes);
+  ASSERT_EQ(successes, 10) << "the scripted demonstrator should always reach the goal";
+  setup.Keep();  // the demo file lives in its directory
+  Cluster c("learner-mc", MountainCarConfig(Mode::kDdpgfd, demos));
   dds::Node node({0, c.run(), "test-observer"});
   testing::StartCluster(c, 1);
   Observed o;
-  auto success = [](const EvalTracker::Round& r) { return r.success; };
-  const double wall = testing::Watch(node, o, 200s, [&](const Observed& o) { return o.eval.Best(5, success) >= 0.8; });
-  const double best = o.eval.Best(5, success);
+  // After the goal, training goes on for kLater versions (100 updates each) on collected data.
+  constexpr uint64_t kLater = 100;
+  auto later = [&](const Observed& o, int* rounds) {
+    uint64_t goal_version = 0;
+    if (o.eval.Best(5, Success, &goal_version) < 0.8) return -1.0;
+    double sum = 0;
+    *rounds = 0;
+    for (const auto& [v, r] : o.eval.rounds) {
+      if (v <= goal_version + kLater || r.episodes < 5) continue;
+      sum += r.success / r.episodes;
+      ++*rounds;
+    }
+    return *rounds ? sum / *rounds : -1.0;
+  };
+  int later_rounds = 0;
+  const double wall = testing::Watch(node, o, 200s, [&](const Observed& o) {
+    int n = 0;
+    return later(o, &n) >= 0 && n >= 10;
+  });
+  const double later_success = later(o, &later_rounds);
+  std::cout << "mean success over " << later_rounds << " rounds after v(goal)+" << kLater << ": "
+            << later_success << std::endl;
+  const double best = o.eval.Best(5, Success);
   const double best_sparse = o.eval.Best(5, [](const EvalTracker::Round& r) { return r.sparse; });
   testing::Report("sparse_mountaincar_ddpgfd_success", o, wall, best);
+  testing::PrintRounds(o);
   std::cout << "best mean sparse return " << best_sparse << std::endl;
   EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
-  // A random policy practically never reaches the goal in 200 steps.
-  EXPECT_GE(best, 0.6) << c.Logs();
+  // Measured (4 runs on a loaded 2-core machine): the goal within 0.7–0.8 s; in 2 of 2 runs
+  // the 10 later rounds by 5.2–5.7 s, every one at 1.0. The demo-only policies are less steady:
+  // the end of pretraining gave 0.75, 1.0 and 1.0 over 20 episodes (SparseMountainCarDemosOnly)
+  // and single rounds of 0.4–0.8 here. Success alone cannot tell this run from behaviour
+  // cloning on these demonstrations; what the RL phase must add is that it keeps the goal while
+  // it learns from collected data.
+  EXPECT_GE(best, 0.8) << c.Logs();
+  ASSERT_GE(later_rounds, 10) << c.Logs();
+  EXPECT_GE(later_success, 0.9) << c.Logs();
   std::filesystem::remove_all(setup.dir());
+}
+
+// What the demonstrations alone give: the policy the learner publishes when its demo-only
+// pretraining ends, before any collected data is learned from.
+TEST(Cluster, SparseMountainCarDemosOnly) {
+  Cluster setup("learner-mc-demos", "");
+  int successes = 0;
+  const std::string demos = WriteMountainCarDemos(setup.dir(), 10, &successes);
+  setup.Keep();
+  Cluster c("learner-mc-bc", MountainCarConfig(Mode::kDemosOnly, demos));
+  dds::Node node({0, c.run(), "test-observer"});
+  testing::StartCluster(c, 1);
+  Observed o;
+  // The last pretraining version is 1500 / publish_every = 15 (and one more when it ends).
+  auto final_round = [](const Observed& o) {
+    double s = -1;
+    for (const auto& [v, r] : o.eval.rounds)
+      if (v >= 15 && r.episodes >= 20) s = r.success / r.episodes;
+    return s;
+  };
+  const double wall =
+      testing::Watch(node, o, 60s, [&](const Observed& o) { return final_round(o) >= 0; });
+  const double best = final_round(o);
+  testing::Report("sparse_mountaincar_demos_only_success", o, wall, best);
+  testing::PrintRounds(o);
+  EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
+  // The end of pretraining was evaluated. Measured 0.75, 1.0, 1.0 (3 runs): the demonstrations
+  // alone nearly solve this task, so no success threshold separates DDPGfD from them here.
+  EXPECT_GE(best, 0.0) << "the pretrained policy was not evaluated\n" << c.Logs();
+  std::filesystem::remove_all(setup.dir());
+}
+
+// The control: the same run without demonstrations. Exploration noise alone practically never
+// reaches the goal in 200 steps, so what the run above reaches comes from the demonstrations.
+TEST(Cluster, SparseMountainCarWithoutDemonstrationsStaysNearZero) {
+  Cluster c("learner-mc-nodemos", MountainCarConfig(Mode::kNoDemos, ""));
+  dds::Node node({0, c.run(), "test-observer"});
+  testing::StartCluster(c, 1);
+  Observed o;
+  const double wall = testing::Watch(node, o, 15s, [](const Observed&) { return false; });
+  const double best = o.eval.Best(5, Success);
+  testing::Report("sparse_mountaincar_ddpg_nodemos_success", o, wall, best);
+  testing::PrintRounds(o);
+  EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
+  ASSERT_GT(o.eval.rounds.size(), 10u) << "the evaluator evaluated no learned policies\n"
+                                       << c.Logs();
+  // Measured 0 in every round: 776, 1028 and 173 rounds (9.0M, 11.9M and 3.1M env steps;
+  // 40, 40 and 15 s). One success in a round of 5 is allowed.
+  EXPECT_LE(best, 0.2) << c.Logs();
 }
 
 }  // namespace
