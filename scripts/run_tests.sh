@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+scripts/check_format.sh  # the C++ files this branch changed are clang-formatted
 export CYCLONEDDS_URI="file://$PWD/deploy/cyclonedds-loopback.xml"
 ctest --test-dir build --output-on-failure -j "${APPRENTICE_TEST_JOBS:-2}" "$@" 2>&1 | tee build/ctest.log
 status=${PIPESTATUS[0]}
