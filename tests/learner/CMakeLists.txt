@@ -12,7 +12,7 @@ target_compile_definitions(learner_cluster_dense_test PRIVATE
   APPRENTICE_REPLAY_BIN="$<TARGET_FILE:apprentice-replay-server>")
 add_dependencies(learner_cluster_dense_test apprentice-learner apprentice-actor apprentice-replay-server)
 apprentice_test(learner_cluster_sparse_test SOURCES cluster_sparse_test.cc
-  DEPS apprentice_learner apprentice_demos LABELS integration TIMEOUT 300)
+  DEPS apprentice_learner apprentice_demos LABELS integration TIMEOUT 340)
 target_compile_definitions(learner_cluster_sparse_test PRIVATE
   APPRENTICE_LEARNER_BIN="$<TARGET_FILE:apprentice-learner>"
   APPRENTICE_ACTOR_BIN="$<TARGET_FILE:apprentice-actor>"

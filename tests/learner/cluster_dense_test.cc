@@ -58,8 +58,9 @@ learner:
   EXPECT_TRUE(std::filesystem::exists(c.dir() / "checkpoints" / "learner.ckpt"));
   // The goal itself: random actions keep the pole up for about 5–10 steps, and 500 of the
   // 1000 steps is far beyond what anything but a learned policy holds. Measured on a loaded
-  // 2-core machine (learner_cluster_dense_test, 2 runs): the best round reached 1000 after
-  // 15.1 s and 17.4 s (19.5k and 21.6k env steps); earlier runs of this test 9–14 s.
+  // 2-core machine (learner_cluster_dense_test, 3 runs): the run stopped at best rounds of
+  // 1000, 1000 and 797 after 15.1, 17.4 and 17.8 s (19.5k–22.3k env steps); the 240 s cap is
+  // more than 10 times that.
   EXPECT_GE(best, 500.0) << c.Logs();
   EXPECT_GT(o.policy_version, 1u);
 }

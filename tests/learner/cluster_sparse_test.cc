@@ -146,9 +146,9 @@ TEST(Cluster, SparseMountainCarLearnsWithDemonstrations) {
   testing::PrintRounds(o);
   std::cout << "best mean sparse return " << best_sparse << std::endl;
   EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
-  // Measured (4 runs on a loaded 2-core machine): the goal within 0.7–0.8 s; in 2 of 2 runs
+  // Measured (5 runs on a loaded 2-core machine): the goal within 0.7–0.8 s; in 3 of 3 runs
   // the 10 later rounds by 5.2–5.7 s, every one at 1.0. The demo-only policies are less steady:
-  // the end of pretraining gave 0.75, 1.0 and 1.0 over 20 episodes (SparseMountainCarDemosOnly)
+  // the end of pretraining gave 0.75, 1.0 and 0.75 over 20 episodes (SparseMountainCarDemosOnly)
   // and single rounds of 0.4–0.8 here. Success alone cannot tell this run from behaviour
   // cloning on these demonstrations; what the RL phase must add is that it keeps the goal while
   // it learns from collected data.
@@ -182,8 +182,9 @@ TEST(Cluster, SparseMountainCarDemosOnly) {
   testing::Report("sparse_mountaincar_demos_only_success", o, wall, best);
   testing::PrintRounds(o);
   EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
-  // The end of pretraining was evaluated. Measured 0.75, 1.0, 1.0 (3 runs): the demonstrations
-  // alone nearly solve this task, so no success threshold separates DDPGfD from them here.
+  // The end of pretraining was evaluated. Measured 0.75, 1.0 and 0.75 (3 runs; after only 400
+  // of the 1500 updates, 1.0 once): the demonstrations alone nearly solve this task, so no
+  // success threshold separates DDPGfD from them here.
   EXPECT_GE(best, 0.0) << "the pretrained policy was not evaluated\n" << c.Logs();
   std::filesystem::remove_all(setup.dir());
 }
@@ -202,8 +203,8 @@ TEST(Cluster, SparseMountainCarWithoutDemonstrationsStaysNearZero) {
   EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
   ASSERT_GT(o.eval.rounds.size(), 10u) << "the evaluator evaluated no learned policies\n"
                                        << c.Logs();
-  // Measured 0 in every round: 776, 1028 and 173 rounds (9.0M, 11.9M and 3.1M env steps;
-  // 40, 40 and 15 s). One success in a round of 5 is allowed.
+  // Measured 0 in every round: 776 and 1028 rounds in 40 s (9.0M and 11.9M env steps), 173
+  // and 280 in 15 s (3.1M and 4.6M). One success in a round of 5 is allowed.
   EXPECT_LE(best, 0.2) << c.Logs();
 }
 
