@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The launcher refuses a bad config before starting anything; it takes its budget from --set; it starts a small cluster, restarts a killed actor, stops on its time budget with a
-# clean shutdown (exit 0, a RESULT line, monitor rows, provenance.json) and leaves no stray processes.
+# clean shutdown (exit 0, a RESULT line, monitor rows, provenance.json), learned (the best evaluation return is
+# far above the initial policy's) and leaves no stray processes.
 #   launcher_test.sh SOURCE_DIR
 set -uo pipefail
 cd "$1"
@@ -58,6 +59,16 @@ assert p["project"]["version"] and p["project"]["git_commit"] and p["host"]["cor
 PY
 rows=$(($(wc -l <"runs/$name/monitor.csv") - 1))
 [ "$rows" -ge 5 ] || fail "the monitor wrote $rows rows"
+# Something was learned: the best evaluation return is far above what the initial policy gets
+# (2 to 10 steps up on inverted-pendulum; learner_cluster_dense_test). The first one the monitor
+# recorded is printed too (an early policy's, not always the initial one's). Measured on a
+# loaded 2-core machine (2 runs): first 142.4 and 124.9, best 1000 both (the most an episode
+# gives).
+read -r first_eval best_eval < <(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "eval_return") r = i; if ($i == "eval_episodes") e = i } next }
+  $e > 0 { if (f == "") f = $r; if (b == "" || $r > b) b = $r } END { print (f == "" ? "nan" : f), (b == "" ? "nan" : b) }' "runs/$name/monitor.csv")
+echo "eval_return: first $first_eval, best $best_eval"
+awk -v f="$first_eval" -v b="$best_eval" 'BEGIN { exit !(b != "nan" && b >= 300) }' ||
+  fail "nothing learned: the best evaluation return is $best_eval (first $first_eval), not 300 or more"
 sleep 1
 stray=$(pgrep -f -- "run.name=$name" | grep -v "^$$\$" || true)
 [ -z "$stray" ] || fail "stray processes after the launcher exited: $(ps -o pid,args -p $stray | tail -n +2)"
