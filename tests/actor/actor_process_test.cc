@@ -282,9 +282,21 @@ TEST(ActorProcessTest, WaitsForAReplayServerBeforeStepping) {
                          "actor.wait_for_replay_s=1", "--id", "actor-lonely"});
     EXPECT_EQ(lonely.Wait(30s), 1) << "an actor without a replay server should give up with exit 1";
   }
-  ChildProcess actor(APPRENTICE_ACTOR,
-                     {"--config", f.config_path, "--set", "run.name=" + f.run, "--id", "actor-0"});
-  std::this_thread::sleep_for(1500ms);  // the actor is up and waiting (or still starting: the same)
+  // The reader comes only once the actor is up (its log line "actor 0 of 1" is written when its
+  // writers exist, just before it starts waiting), so chunks written too early would be lost.
+  const std::string log = (f.dir / "actor-0.log").string();
+  ChildProcess actor(
+      "/bin/sh", {"-c", std::string("exec '") + APPRENTICE_ACTOR + "' --config '" + f.config_path +
+                            "' --set run.name=" + f.run + " --id actor-0 >'" + log + "' 2>&1"});
+  auto log_has = [&](const std::string& text) {
+    std::ifstream in(log);
+    const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return all.find(text) != std::string::npos;
+  };
+  const auto up_deadline = std::chrono::steady_clock::now() + 30s;
+  while (!log_has("actor 0 of 1") && std::chrono::steady_clock::now() < up_deadline)
+    std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(log_has("actor 0 of 1")) << "the actor did not start";
   dds::Node node({0, f.run, "fake-replay"});
   dds::Reader<dds::TrajectoryChunk> chunks(node);
   uint64_t first_seq = 0;
