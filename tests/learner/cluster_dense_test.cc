@@ -54,13 +54,14 @@ learner:
   });
   const double best = o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; });
   testing::Report("dense_inverted_pendulum_td3", o, wall, best);
+  testing::PrintRounds(o);
   EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
   EXPECT_TRUE(std::filesystem::exists(c.dir() / "checkpoints" / "learner.ckpt"));
   // The goal itself: random actions keep the pole up for about 5–10 steps, and 500 of the
   // 1000 steps is far beyond what anything but a learned policy holds. Measured on a loaded
-  // 2-core machine (learner_cluster_dense_test, 3 runs): the run stopped at best rounds of
-  // 1000, 1000 and 797 after 15.1, 17.4 and 17.8 s (19.5k–22.3k env steps); the 240 s cap is
-  // more than 10 times that.
+  // 2-core machine (learner_cluster_dense_test, 4 runs): the run stopped at best rounds of
+  // 1000, 1000, 797 and 1000 after 15.1, 17.4, 17.8 and 18.0 s (18.0k–22.3k env steps), while
+  // the first policies (v1–v11) held 2 to 8 steps; the 240 s cap is more than 10 times that.
   EXPECT_GE(best, 500.0) << c.Logs();
   EXPECT_GT(o.policy_version, 1u);
 }
