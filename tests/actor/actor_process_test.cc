@@ -46,7 +46,8 @@ struct Fixture {
   }
   policy::ActingPolicy MakePolicy(uint64_t seed, std::vector<int> hidden = {16, 16}) {
     Config c = config;
-    c.ApplyOverride("policy.hidden=[" + std::to_string(hidden[0]) + ", " + std::to_string(hidden[1]) + "]");
+    c.ApplyOverride("policy.hidden=[" + std::to_string(hidden[0]) + ", " +
+                    std::to_string(hidden[1]) + "]");
     auto spec = envs::MakeEnv("inverted-pendulum")->spec();
     policy::ActingPolicy p(policy::ReadPolicyConfig(c, spec), seed);
     // Initial DDPG heads output ~0 whatever the seed; spread the weights so policies differ.
@@ -60,7 +61,8 @@ struct Fixture {
 struct WeightsMessage {
   nets::FlatWeights flat;
   dds::PolicyWeights msg{};
-  WeightsMessage(const policy::ActingPolicy& p, uint64_t version) : flat(nets::ExportWeights(p.parameters())) {
+  WeightsMessage(const policy::ActingPolicy& p, uint64_t version)
+      : flat(nets::ExportWeights(p.parameters())) {
     msg.version = version;
     msg.layout_hash = flat.layout_hash;
     msg.layout = flat.layout.data();
@@ -91,12 +93,14 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
   dds::Node node({0, f.run, "fake-learner"});
   dds::Reader<dds::TrajectoryChunk> chunks(node);
   dds::Writer<dds::PolicyWeights> weights(node);
+  dds::Reader<dds::ActorStats> stats(node);
   dds::ValidationLimits limits;
   limits.obs_dim = 4;
   limits.act_dim = 1;
   dds::RejectCounters rejects;
   dds::Validator<dds::TrajectoryChunk> validator(f.run, limits, &rejects);
-  ChildProcess actor(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--id", "actor-0"});
+  ChildProcess actor(APPRENTICE_ACTOR,
+                     {"--config", f.config_path, "--set", "run.name=" + f.run, "--id", "actor-0"});
 
   std::vector<ReceivedChunk> got;
   auto collect_until = [&](uint64_t version, size_t count) {
@@ -106,9 +110,9 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
       if (!chunks.Wait(100ms)) continue;
       chunks.TakeValid(validator, [&](const dds::TrajectoryChunk& c) {
         auto span = [](auto s) { return std::vector(s.begin(), s.end()); };
-        got.push_back({c.policy_version, c.env_index, span(dds::View(c.observations)), span(dds::View(c.actions)),
-                       span(dds::View(c.boundary_next_observations)), span(dds::View(c.step_flags)),
-                       span(dds::View(c.boundary_steps))});
+        got.push_back({c.policy_version, c.env_index, span(dds::View(c.observations)),
+                       span(dds::View(c.actions)), span(dds::View(c.boundary_next_observations)),
+                       span(dds::View(c.step_flags)), span(dds::View(c.boundary_steps))});
         if (c.policy_version == version) ++n;
       });
     }
@@ -116,12 +120,31 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
   };
   ASSERT_TRUE(collect_until(0, 4)) << "no chunks from the actor before weights";
 
-  // Weights of another network are ignored: the actor keeps acting as before.
+  // Weights of another network are ignored: the actor counts the rejection (its stats'
+  // rejected_samples) and keeps acting as before. The next weights are written only once the
+  // actor has reported the rejection: the weights topic keeps the last sample only, so v1
+  // written earlier could replace v5 before the actor ever read it.
   auto wrong = f.MakePolicy(1, {8, 8});
   WeightsMessage wrong_msg(wrong, 5);
   weights.Write(wrong_msg.msg);
+  double actor_rejects = -1;
+  uint64_t acting_version = 0;
+  const auto stats_deadline = std::chrono::steady_clock::now() + 20s;
+  while (actor_rejects < 1 && std::chrono::steady_clock::now() < stats_deadline) {
+    if (!stats.Wait(100ms)) continue;
+    stats.Take([&](const dds::ActorStats& s) {
+      for (const auto& e : dds::View(s.extra)) {
+        if (std::string(dds::GetString(e.name)) == "rejected_samples") actor_rejects = e.value;
+      }
+      acting_version = s.policy_version;
+    });
+  }
+  EXPECT_EQ(actor_rejects, 1.0) << "the actor did not report rejecting the other network's weights";
+  EXPECT_EQ(acting_version, 0u) << "the actor adopted weights of another layout";
+  const size_t before_v1 = got.size();
+  ASSERT_TRUE(collect_until(0, 2)) << "no chunks from the actor after the rejected weights";
+  for (size_t i = before_v1; i < got.size(); ++i) EXPECT_EQ(got[i].version, 0u);
   auto p1 = f.MakePolicy(11), p2 = f.MakePolicy(22);
-  std::this_thread::sleep_for(300ms);
   WeightsMessage m1(p1, 1);
   weights.Write(m1.msg);
   ASSERT_TRUE(collect_until(1, 4)) << "no chunks with policy v1";
@@ -159,7 +182,8 @@ TEST(ActorProcessTest, NewWeightsChangeBehaviourAndChunksCarryVersions) {
     auto it = previous.find(c.env);
     if (it != previous.end()) {
       const ReceivedChunk& p = *it->second;
-      const bool ended = p.flags.back() & (apprentice_msg_kStepTerminated | apprentice_msg_kStepTruncated);
+      const bool ended =
+          p.flags.back() & (apprentice_msg_kStepTerminated | apprentice_msg_kStepTruncated);
       const std::vector<float> last_next(p.next_boundary.end() - 4, p.next_boundary.end());
       const std::vector<float> first(c.obs.begin(), c.obs.begin() + 4);
       if (!ended) {
@@ -215,8 +239,9 @@ TEST(ActorProcessTest, EvaluationIsNoiseFreeAndReproducible) {
 
   uint64_t version = m.msg.version;
   for (int attempt = 0; attempt < 2; ++attempt) {  // two evaluator processes: same results
-    ChildProcess evaluator(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--eval",
-                                              "--id", "evaluator-" + std::to_string(attempt)});
+    ChildProcess evaluator(APPRENTICE_ACTOR,
+                           {"--config", f.config_path, "--set", "run.name=" + f.run, "--eval",
+                            "--id", "evaluator-" + std::to_string(attempt)});
     // The evaluator may get the (transient-local) weights before its episode writer matched our
     // reader and evaluate each version once: if a round went missing, publish the same
     // parameters again as the next version. Every round of them must give the same returns.
@@ -252,12 +277,26 @@ TEST(ActorProcessTest, EvaluationIsNoiseFreeAndReproducible) {
 TEST(ActorProcessTest, WaitsForAReplayServerBeforeStepping) {
   Fixture f;
   {
-    ChildProcess lonely(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--set",
-                                           "actor.wait_for_replay_s=1", "--id", "actor-lonely"});
+    ChildProcess lonely(APPRENTICE_ACTOR,
+                        {"--config", f.config_path, "--set", "run.name=" + f.run, "--set",
+                         "actor.wait_for_replay_s=1", "--id", "actor-lonely"});
     EXPECT_EQ(lonely.Wait(30s), 1) << "an actor without a replay server should give up with exit 1";
   }
-  ChildProcess actor(APPRENTICE_ACTOR, {"--config", f.config_path, "--set", "run.name=" + f.run, "--id", "actor-0"});
-  std::this_thread::sleep_for(1500ms);  // the actor is up and waiting (or still starting: the same)
+  // The reader comes only once the actor is up (its log line "actor 0 of 1" is written when its
+  // writers exist, just before it starts waiting), so chunks written too early would be lost.
+  const std::string log = (f.dir / "actor-0.log").string();
+  ChildProcess actor(
+      "/bin/sh", {"-c", std::string("exec '") + APPRENTICE_ACTOR + "' --config '" + f.config_path +
+                            "' --set run.name=" + f.run + " --id actor-0 >'" + log + "' 2>&1"});
+  auto log_has = [&](const std::string& text) {
+    std::ifstream in(log);
+    const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return all.find(text) != std::string::npos;
+  };
+  const auto up_deadline = std::chrono::steady_clock::now() + 30s;
+  while (!log_has("actor 0 of 1") && std::chrono::steady_clock::now() < up_deadline)
+    std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(log_has("actor 0 of 1")) << "the actor did not start";
   dds::Node node({0, f.run, "fake-replay"});
   dds::Reader<dds::TrajectoryChunk> chunks(node);
   uint64_t first_seq = 0;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <future>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -59,16 +60,22 @@ TEST(DdsWrappersTest, WaitTimesOutWithoutData) {
 TEST(DdsWrappersTest, CloseWakesAWaitingThread) {
   Node node({0, testing::UniqueRunId("close"), "x"});
   Reader<Control> reader(node);
-  std::atomic<bool> returned{false};
-  std::thread waiter([&] {
-    EXPECT_FALSE(reader.Wait(30s));
-    returned = true;
+  std::promise<void> started;
+  auto waiter = std::async(std::launch::async, [&] {
+    started.set_value();
+    return reader.Wait(30s);
   });
-  std::this_thread::sleep_for(50ms);
+  started.get_future().wait();
+  // The call has started and not returned: it is waiting (nothing else could end it).
+  ASSERT_EQ(waiter.wait_for(20ms), std::future_status::timeout);
+  const auto t0 = std::chrono::steady_clock::now();
   reader.Close();
-  waiter.join();
-  EXPECT_TRUE(returned);
+  ASSERT_EQ(waiter.wait_for(10s), std::future_status::ready) << "Close() did not end the wait";
+  EXPECT_FALSE(waiter.get());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
+  const auto t1 = std::chrono::steady_clock::now();
   EXPECT_FALSE(reader.Wait(10s));  // closed readers return at once
+  EXPECT_LT(std::chrono::steady_clock::now() - t1, 5s);
 }
 
 // Wake() ends one wait early (the learner's sample loop relies on it to send the next request as
@@ -77,17 +84,16 @@ TEST(DdsWrappersTest, WakeEndsOneWaitAndIsConsumed) {
   Node node({0, testing::UniqueRunId("wake"), "x"});
   Reader<Control> reader(node);
   Writer<Control> writer(node);
-  std::atomic<bool> returned{false};
-  const auto start = std::chrono::steady_clock::now();
-  std::thread waiter([&] {
-    EXPECT_FALSE(reader.Wait(30s));  // no data: false, as after a timeout
-    returned = true;
+  std::promise<void> started;
+  auto waiter = std::async(std::launch::async, [&] {
+    started.set_value();
+    return reader.Wait(30s);
   });
-  std::this_thread::sleep_for(50ms);
+  started.get_future().wait();
+  ASSERT_EQ(waiter.wait_for(20ms), std::future_status::timeout);  // started, still waiting
   reader.Wake();
-  waiter.join();
-  EXPECT_TRUE(returned);
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 20s);
+  ASSERT_EQ(waiter.wait_for(10s), std::future_status::ready) << "Wake() did not end the wait";
+  EXPECT_FALSE(waiter.get());  // no data: false, as after a timeout
   const auto again = std::chrono::steady_clock::now();
   EXPECT_FALSE(reader.Wait(200ms));  // the wake was used up: this one runs to its timeout
   EXPECT_GE(std::chrono::steady_clock::now() - again, 190ms);
@@ -132,8 +138,10 @@ TEST(DdsWrappersTest, StreamKindBlocksThenTimesOutWhenReaderIsFull) {
   QosOptions tight;
   tight.stream_max_samples = 4;
   tight.max_blocking = 200ms;
-  Reader<TrajectoryChunk> reader(node, TopicTraits<TrajectoryChunk>::kName, TopicKind::kStream, tight);
-  Writer<TrajectoryChunk> writer(node, TopicTraits<TrajectoryChunk>::kName, TopicKind::kStream, tight);
+  Reader<TrajectoryChunk> reader(node, TopicTraits<TrajectoryChunk>::kName, TopicKind::kStream,
+                                 tight);
+  Writer<TrajectoryChunk> writer(node, TopicTraits<TrajectoryChunk>::kName, TopicKind::kStream,
+                                 tight);
   ASSERT_TRUE(writer.WaitForReaders(1, 5s));
   testing::ChunkBuilder b;
   int ok = 0, timeouts = 0;
@@ -178,7 +186,8 @@ TEST(DdsWrappersTest, TakeReusesItsBuffersAcrossSampleSizes) {
   }
   EXPECT_EQ(lengths, steps);
   for (size_t i = 0; i < steps.size() && i < last_obs.size(); ++i)
-    EXPECT_FLOAT_EQ(last_obs[i], static_cast<float>(i) + 0.001f * static_cast<float>(steps[i] * 11 - 1));
+    EXPECT_FLOAT_EQ(last_obs[i],
+                    static_cast<float>(i) + 0.001f * static_cast<float>(steps[i] * 11 - 1));
 }
 
 TEST(DdsWrappersTest, ListenDeliversEverythingInOrderUntilStopped) {
@@ -197,7 +206,8 @@ TEST(DdsWrappersTest, ListenDeliversEverythingInOrderUntilStopped) {
     seqs.push_back(c.header.seq);
     if (c.header.seq == 7) throw std::runtime_error("counted, not fatal");
   });
-  for (int i = 1; i < 100; ++i) ASSERT_EQ(writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
+  for (int i = 1; i < 100; ++i)
+    ASSERT_EQ(writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
   const auto deadline = std::chrono::steady_clock::now() + 5s;
   for (;;) {
     {
@@ -218,7 +228,8 @@ TEST(DdsWrappersTest, ListenDeliversEverythingInOrderUntilStopped) {
   size_t taken = 0;
   const auto until = std::chrono::steady_clock::now() + 5s;
   while (taken == 0 && std::chrono::steady_clock::now() < until)
-    if (reader.Wait(100ms)) taken += reader.Take([](const TrajectoryChunk& c) { EXPECT_EQ(c.header.seq, 101u); });
+    if (reader.Wait(100ms))
+      taken += reader.Take([](const TrajectoryChunk& c) { EXPECT_EQ(c.header.seq, 101u); });
   EXPECT_EQ(taken, 1u);
   std::lock_guard lock(mutex);
   EXPECT_EQ(seqs.size(), 100u);
@@ -238,7 +249,8 @@ TEST(DdsWrappersTest, BatchingWriterFlushesAndOtherWritersStillSendEachWrite) {
   ASSERT_TRUE(chunk_writer.WaitForReaders(1, 5s));
   ASSERT_TRUE(control_writer.WaitForReaders(1, 5s));
   testing::ChunkBuilder b;
-  for (int i = 0; i < 10; ++i) ASSERT_EQ(chunk_writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
+  for (int i = 0; i < 10; ++i)
+    ASSERT_EQ(chunk_writer.Write(b.Build(static_cast<float>(i))), WriteResult::kOk);
   chunk_writer.Flush();
   auto c = testing::MakeControl(apprentice_msg_CONTROL_PAUSE);
   ASSERT_EQ(control_writer.Write(c), WriteResult::kOk);

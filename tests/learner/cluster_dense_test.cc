@@ -47,17 +47,22 @@ learner:
   dds::Node node({0, c.run(), "test-observer"});
   testing::StartCluster(c, 1);
   Observed o;
-  // Stops at return 500 (about 60 s here); the long cap is for a loaded machine, where the
+  // Stops at return 500 (15–20 s here); the long cap is for a loaded machine, where the
   // learner gets fewer updates per second of wall clock.
   const double wall = testing::Watch(node, o, 240s, [](const Observed& o) {
     return o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; }) >= 500;
   });
   const double best = o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; });
   testing::Report("dense_inverted_pendulum_td3", o, wall, best);
+  testing::PrintRounds(o);
   EXPECT_EQ(c.Stop("learner"), 0) << c.Logs();
   EXPECT_TRUE(std::filesystem::exists(c.dir() / "checkpoints" / "learner.ckpt"));
-  // Random actions keep the pole up for about 5–10 steps; a learning loop gets far beyond.
-  EXPECT_GE(best, 100.0) << c.Logs();
+  // The goal itself: random actions keep the pole up for about 5–10 steps, and 500 of the
+  // 1000 steps is far beyond what anything but a learned policy holds. Measured on a loaded
+  // 2-core machine (learner_cluster_dense_test, 4 runs): the run stopped at best rounds of
+  // 1000, 1000, 797 and 1000 after 15.1, 17.4, 17.8 and 18.0 s (18.0k–22.3k env steps), while
+  // the first policies (v1–v11) held 2 to 8 steps; the 240 s cap is more than 10 times that.
+  EXPECT_GE(best, 500.0) << c.Logs();
   EXPECT_GT(o.policy_version, 1u);
 }
 
