@@ -20,13 +20,22 @@ void CheckLength(std::string_view source, std::string_view field, size_t got, si
   }
 }
 
+// Observations and rewards of every task here stay within |x| <= 1e3 (MuJoCo states, velocities,
+// per-step rewards); a magnitude beyond 1e6 is a damaged or mis-scaled file, not data.
+constexpr float kMaxMagnitude = 1e6f;
+
+// Every value finite; with bounded, also |value| <= kMaxMagnitude.
 void CheckFinite(std::string_view source, std::string_view field, const std::vector<float>& v,
-                 size_t row_width) {
+                 size_t row_width, bool bounded = false) {
   for (size_t i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i])) {
-      Fail(source, field, "non-finite value " + std::to_string(v[i]) + " at row " +
-                              std::to_string(i / row_width) + ", column " +
-                              std::to_string(i % row_width));
+    const bool finite = std::isfinite(v[i]);
+    if (!finite || (bounded && std::abs(v[i]) > kMaxMagnitude)) {
+      Fail(source, field,
+           std::string(finite ? "value " : "non-finite value ") + std::to_string(v[i]) +
+               " at row " + std::to_string(i / row_width) + ", column " +
+               std::to_string(i % row_width) +
+               (finite ? " (index " + std::to_string(i) + ") is beyond the bound |x| <= 1e6"
+                       : " (index " + std::to_string(i) + ")"));
     }
   }
 }
@@ -86,11 +95,11 @@ void Validate(const DemoDataset& d, std::string_view source) {
   CheckLength(source, "timeouts", d.timeouts.size(), n, "N");
   CheckLength(source, "next_observations", d.next_observations.size(), n * od, "N x obs_dim");
   if (!d.dense_rewards.empty()) CheckLength(source, "dense_rewards", d.dense_rewards.size(), n, "N");
-  CheckFinite(source, "observations", d.observations, od);
+  CheckFinite(source, "observations", d.observations, od, true);
   CheckFinite(source, "actions", d.actions, ad);
-  CheckFinite(source, "rewards", d.rewards, 1);
-  CheckFinite(source, "dense_rewards", d.dense_rewards, 1);
-  CheckFinite(source, "next_observations", d.next_observations, od);
+  CheckFinite(source, "rewards", d.rewards, 1, true);
+  CheckFinite(source, "dense_rewards", d.dense_rewards, 1, true);
+  CheckFinite(source, "next_observations", d.next_observations, od, true);
   CheckFlags(source, "terminals", d.terminals);
   CheckFlags(source, "timeouts", d.timeouts);
   for (double r : d.episode_returns) {

@@ -23,7 +23,8 @@ struct Episode {
 };
 
 // Invariant (checked by Validate, kept by the reader): every array has the length its name
-// implies for size() rows, flags are 0 or 1, every float is finite. dense_rewards is either
+// implies for size() rows, flags are 0 or 1, every float is finite (observations, rewards and
+// next_observations also within |x| <= 1e6, see dataset.cc). dense_rewards is either
 // empty (the file had none) or size() long.
 struct DemoDataset {
   std::string task;       // e.g. "Hopper"; "" when the file did not say

@@ -7,6 +7,8 @@
 
 #include <hdf5.h>
 
+#include <cstddef>
+#include <cstdint>
 #include <mutex>
 #include <string>
 
@@ -49,6 +51,20 @@ inline Handle Space(hid_t id) { return Handle(id, H5Sclose); }
 inline Handle Type(hid_t id) { return Handle(id, H5Tclose); }
 inline Handle Attribute(hid_t id) { return Handle(id, H5Aclose); }
 inline Handle PropertyList(hid_t id) { return Handle(id, H5Pclose); }
+
+// Each dataset the writer makes carries its checksum as a scalar u64 attribute of this name:
+// FNV-1a 64 over the dataset's raw element bytes as stored (file dtype, row-major, no conversion).
+inline constexpr const char* kChecksumAttribute = "checksum_fnv1a64";
+
+inline uint64_t Fnv1a64(const void* data, size_t size) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  uint64_t h = 14695981039346656037ull;
+  for (size_t i = 0; i < size; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
 
 // Holds the library-wide HDF5 mutex and keeps HDF5 from printing its error stack.
 class Hdf5Lock {

@@ -1,6 +1,9 @@
 #include "core/demos/reader.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -36,6 +39,41 @@ class FieldReader {
     return dset;
   }
 
+  // Checks the dataset's checksum attribute (see hdf5_util.h) against its stored bytes; a
+  // dataset without one is remembered in unchecked().
+  void VerifyChecksum(const std::string& name, hid_t dset) {
+    if (H5Aexists(dset, internal::kChecksumAttribute) <= 0) {
+      unchecked_.push_back(name);
+      return;
+    }
+    Handle attr = internal::Attribute(H5Aopen(dset, internal::kChecksumAttribute, H5P_DEFAULT));
+    uint64_t stored = 0;
+    if (!attr.valid() || H5Aread(attr.get(), H5T_NATIVE_UINT64, &stored) < 0) {
+      Fail(name, std::string("attribute '") + internal::kChecksumAttribute + "' cannot be read");
+    }
+    // Read with the file's own type: no conversion, so the buffer holds the stored bytes.
+    Handle type = internal::Type(H5Dget_type(dset));
+    Handle space = internal::Space(H5Dget_space(dset));
+    const hssize_t points = H5Sget_simple_extent_npoints(space.get());
+    std::vector<unsigned char> raw(static_cast<size_t>(points > 0 ? points : 0) *
+                                   H5Tget_size(type.get()));
+    if (!raw.empty() && H5Dread(dset, type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()) < 0) {
+      Fail(name, "cannot be read");
+    }
+    const uint64_t actual = internal::Fnv1a64(raw.data(), raw.size());
+    if (actual != stored) {
+      char what[160];
+      std::snprintf(what, sizeof what,
+                    "checksum mismatch (%s: stored %016llx, data gives %016llx): the data is "
+                    "damaged",
+                    internal::kChecksumAttribute, static_cast<unsigned long long>(stored),
+                    static_cast<unsigned long long>(actual));
+      Fail(name, what);
+    }
+  }
+
+  const std::vector<std::string>& unchecked() const { return unchecked_; }
+
   static std::string Shape(const std::vector<hsize_t>& dims) {
     std::string s = "(";
     for (size_t i = 0; i < dims.size(); ++i) s += (i ? ", " : "") + std::to_string(dims[i]);
@@ -43,10 +81,10 @@ class FieldReader {
   }
 
   // Reads an (rows, cols) float field; cols == 0 means "take the file's width".
-  std::vector<float> ReadFloats(const std::string& name, size_t rows, size_t* cols,
-                                bool allow_1d) const {
+  std::vector<float> ReadFloats(const std::string& name, size_t rows, size_t* cols, bool allow_1d) {
     std::vector<hsize_t> dims;
     Handle dset = Open(name, &dims);
+    VerifyChecksum(name, dset.get());
     Handle type = internal::Type(H5Dget_type(dset.get()));
     if (H5Tget_class(type.get()) != H5T_FLOAT) {
       Fail(name, "has dtype " + DtypeName(type.get()) + ", expected float32 or float64");
@@ -88,9 +126,10 @@ class FieldReader {
     return out;
   }
 
-  std::vector<uint8_t> ReadFlags(const std::string& name, size_t rows) const {
+  std::vector<uint8_t> ReadFlags(const std::string& name, size_t rows) {
     std::vector<hsize_t> dims;
     Handle dset = Open(name, &dims);
+    VerifyChecksum(name, dset.get());
     if (dims.empty() || dims[0] != rows || (dims.size() == 2 && dims[1] != 1)) {
       Fail(name, "has shape " + Shape(dims) + ", expected (" + std::to_string(rows) + ")");
     }
@@ -194,6 +233,7 @@ class FieldReader {
  private:
   hid_t file_;
   std::string path_;
+  std::vector<std::string> unchecked_;
 };
 
 // Older D4RL files have no next_observations: derive them (see reader.h).
@@ -295,6 +335,14 @@ DemoDataset ReadDataset(const std::string& path, const ReadOptions& options) {
     d.task = r.StringAttribute("task").value_or("");
     d.source = r.StringAttribute("source").value_or("");
     d.episode_returns = r.DoublesAttribute("episode_returns");
+    if (!r.unchecked().empty()) {
+      std::string names;
+      for (const std::string& n : r.unchecked()) names += (names.empty() ? "" : ", ") + n;
+      spdlog::warn(
+          "{}: no checksum on dataset(s) {} (written before checksums, or by another "
+          "tool); loaded without verifying them",
+          path, names);
+    }
   }
   if (derive_next) {
     DeriveNextObservations(&d);

@@ -1,5 +1,6 @@
 #include "core/demos/writer.h"
 
+#include <bit>
 #include <cstdio>
 #include <vector>
 
@@ -23,6 +24,21 @@ Handle UntimedDatasetCreation() {
   return dcpl;
 }
 
+// The checksum of the bytes just written: the memory buffer equals the stored bytes, since the
+// file types (IEEE f32 little-endian, int8 enum) match the host's native ones on every target.
+void WriteChecksum(hid_t dset, const std::string& path, const char* name, const void* data,
+                   size_t bytes) {
+  static_assert(std::endian::native == std::endian::little,
+                "checksums assume a little-endian host");
+  const uint64_t checksum = internal::Fnv1a64(data, bytes);
+  Handle space = internal::Space(H5Screate(H5S_SCALAR));
+  Handle attr = internal::Attribute(H5Acreate2(dset, internal::kChecksumAttribute, H5T_STD_U64LE,
+                                               space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr.valid() || H5Awrite(attr.get(), H5T_NATIVE_UINT64, &checksum) < 0) {
+    IoFail(path, std::string("cannot write the checksum of dataset '") + name + "'");
+  }
+}
+
 void WriteFloat(hid_t file, const std::string& path, const char* name, const std::vector<float>& v,
                 size_t rows, size_t cols, bool two_d) {
   hsize_t dims[2] = {rows, cols};
@@ -34,6 +50,7 @@ void WriteFloat(hid_t file, const std::string& path, const char* name, const std
       H5Dwrite(dset.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
     IoFail(path, std::string("cannot write dataset '") + name + "'");
   }
+  WriteChecksum(dset.get(), path, name, v.data(), v.size() * sizeof(float));
 }
 
 Handle BoolType() {
@@ -58,6 +75,7 @@ void WriteFlags(hid_t file, const std::string& path, const char* name,
       H5Dwrite(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
     IoFail(path, std::string("cannot write dataset '") + name + "'");
   }
+  WriteChecksum(dset.get(), path, name, v.data(), v.size());
 }
 
 void WriteStringAttribute(hid_t file, const std::string& path, const char* name,

@@ -2,6 +2,8 @@
 // the HDF5 C API directly, the way a foreign tool (h5py, D4RL) would have written them.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cmath>
@@ -9,6 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -190,6 +195,111 @@ TEST_F(DemosHdf5Test, NonFiniteValue) {
   rewards[5] = 1e300;  // finite as float64, not representable as float32
   Replace(path, "rewards", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rewards.data(), {7});
   ExpectReadError(path, "rewards", "non-finite");
+}
+
+// Overwrites a dataset's values in place, leaving its checksum attribute as it was. mem_type 0:
+// the data is in the dataset's own type.
+void Overwrite(const std::string& path, const char* name, hid_t mem_type, const void* data) {
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+  ASSERT_GE(d, 0);
+  hid_t type = mem_type != 0 ? H5Tcopy(mem_type) : H5Dget_type(d);
+  ASSERT_GE(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), 0);
+  H5Tclose(type);
+  H5Dclose(d);
+  H5Fclose(f);
+}
+
+// Captures what the default logger prints while alive.
+class LogCapture {
+ public:
+  LogCapture() : old_(spdlog::default_logger()) {
+    auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(out_);
+    spdlog::set_default_logger(std::make_shared<spdlog::logger>("capture", sink));
+  }
+  ~LogCapture() { spdlog::set_default_logger(old_); }
+  std::string text() const { return out_.str(); }
+
+ private:
+  std::ostringstream out_;
+  std::shared_ptr<spdlog::logger> old_;
+};
+
+TEST_F(DemosHdf5Test, EveryDatasetCarriesAChecksum) {
+  const std::string path = Path("sums.h5");
+  WriteDataset(path, MakeDataset());
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  for (const char* name : {"observations", "actions", "rewards", "dense_rewards", "terminals",
+                           "timeouts", "next_observations"}) {
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    ASSERT_GE(d, 0) << name;
+    EXPECT_GT(H5Aexists(d, "checksum_fnv1a64"), 0) << name;
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  LogCapture log;
+  ReadDataset(path);
+  EXPECT_EQ(log.text().find("checksum"), std::string::npos) << log.text();
+}
+
+TEST_F(DemosHdf5Test, FlippedRewardFailsTheChecksum) {
+  const std::string path = Path("flip.h5");
+  DemoDataset d = MakeDataset();
+  WriteDataset(path, d);
+  std::vector<float> rewards = d.rewards;
+  rewards[4] = 0.5f;  // still a plausible value: only the checksum can tell
+  Overwrite(path, "rewards", H5T_NATIVE_FLOAT, rewards.data());
+  ExpectReadError(path, "rewards", "checksum mismatch");
+
+  WriteDataset(path, d);
+  std::vector<uint8_t> terminals = d.terminals;
+  terminals[3] = 0;
+  Overwrite(path, "terminals", 0, terminals.data());
+  ExpectReadError(path, "terminals", "checksum mismatch");
+}
+
+TEST_F(DemosHdf5Test, FileWithoutChecksumsLoadsWithOneWarning) {
+  const std::string path = Path("old.h5");
+  const DemoDataset d = MakeDataset();
+  WriteDataset(path, d);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  for (const char* name : {"observations", "actions", "rewards", "dense_rewards", "terminals",
+                           "timeouts", "next_observations"}) {
+    hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+    ASSERT_GE(ds, 0) << name;
+    ASSERT_GE(H5Adelete(ds, "checksum_fnv1a64"), 0) << name;
+    H5Dclose(ds);
+  }
+  H5Fclose(f);
+  LogCapture log;
+  const DemoDataset r = ReadDataset(path);
+  EXPECT_EQ(r.rewards, d.rewards);
+  const std::string text = log.text();
+  EXPECT_NE(text.find(path + ": no checksum"), std::string::npos) << text;
+  EXPECT_NE(text.find("rewards"), std::string::npos) << text;
+  EXPECT_EQ(text.find("no checksum"), text.rfind("no checksum")) << "one warning: " << text;
+}
+
+TEST_F(DemosHdf5Test, ValueBeyondTheBound) {
+  const std::string path = Path("big.h5");
+  DemoDataset d = MakeDataset();
+  d.rewards[5] = 2e6f;
+  EXPECT_THROW(WriteDataset(path, d), Error);  // the writer validates as well
+
+  WriteDataset(path, MakeDataset());
+  std::vector<float> rewards = MakeDataset().rewards;
+  rewards[5] = -3e6f;
+  Replace(path, "rewards", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rewards.data(), {7});
+  ExpectReadError(path, "rewards", "at row 5, column 0 (index 5) is beyond the bound");
+
+  WriteDataset(path, MakeDataset());
+  std::vector<float> rewards_inf = MakeDataset().rewards;
+  rewards_inf[6] = std::numeric_limits<float>::infinity();
+  Replace(path, "rewards", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, rewards_inf.data(), {7});
+  ExpectReadError(path, "rewards", "non-finite value inf at row 6");
 }
 
 TEST_F(DemosHdf5Test, WrongDtype) {
