@@ -294,10 +294,19 @@ while :; do
   env_steps=$(col env_steps)
   if [ "$quiet" = 0 ] && [ $SECONDS -ge $next_report ]; then
     next_report=$((SECONDS + 10))
-    printf 'apprentice: %4ds  env steps %-9.0f (%5.0f/s)  updates %-8.0f (%4.0f/s)  replay %-8.0f  eval return %7.1f  train return %7.1f\n' \
-      "$elapsed" "$env_steps" "$(col env_steps_per_s)" "$(col learner_updates)" "$(col updates_per_s)" \
+    printf 'apprentice: %4ds  env steps %-9.0f (%5.0f/s)  inserted %-9.0f  updates %-8.0f (%4.0f/s)  replay %-8.0f  eval return %7.1f  train return %7.1f\n' \
+      "$elapsed" "$env_steps" "$(col env_steps_per_s)" "$(col replay_inserts)" "$(col learner_updates)" "$(col updates_per_s)" \
       "$(col replay_size)" "$(col eval_return)" "$(col train_return)"
   fi
+  # Off-policy runs store every actor step in replay: published steps beyond the inserted ones by
+  # more than 50 % and 20k steps mean steps are being lost (warned at most every 30 s).
+  case "$algorithm" in ddpgfd|ddpg|td3)
+    if [ "$SECONDS" -ge "${next_loss_warning:-0}" ] && awk -v a="$env_steps" -v i="$(col replay_inserts)" \
+        'BEGIN { exit !(a - i > 20000 && a - i > 0.5 * i) }'; then
+      next_loss_warning=$((SECONDS + 30))
+      echo "apprentice: warning: actors published $env_steps steps but the replay server inserted $(col replay_inserts) (lost: a replay restart, or dropped chunks)" >&2
+    fi ;;
+  esac
   if [ "${steps:-0}" != 0 ] && awk -v a="$env_steps" -v b="$steps" 'BEGIN { exit !(a + 0 >= b + 0) }'; then
     reason="step budget reached"; break
   fi

@@ -20,22 +20,76 @@ void PushBounded(std::deque<double>& v, double x, size_t n) {
 }  // namespace
 
 std::vector<std::string> RowColumns() {
-  return {"wall_s", "env_steps", "env_steps_per_s", "actors", "actor_policy_version", "learner_updates", "updates_per_s",
-          "policy_version", "critic_loss", "actor_loss", "mean_q", "replay_size", "demo_count",
-          "replay_samples_per_s", "train_return", "train_sparse_return", "eval_return",
-          "eval_success", "eval_episodes", "discriminator_version", "disc_expert_accuracy",
-          "disc_policy_accuracy", "rejected"};
+  return {"wall_s",
+          "env_steps",
+          "env_steps_per_s",
+          "actors",
+          "actor_policy_version",
+          "learner_updates",
+          "updates_per_s",
+          "policy_version",
+          "critic_loss",
+          "actor_loss",
+          "mean_q",
+          "replay_size",
+          "demo_count",
+          "replay_samples_per_s",
+          "train_return",
+          "train_sparse_return",
+          "eval_return",
+          "eval_success",
+          "eval_episodes",
+          "discriminator_version",
+          "disc_expert_accuracy",
+          "disc_policy_accuracy",
+          "rejected",
+          "replay_inserts",
+          "replay_rejects"};
 }
 
 std::vector<double> RowValues(const MonitorRow& r) {
-  return {r.wall_s, static_cast<double>(r.env_steps), r.env_steps_per_s, static_cast<double>(r.actors),
+  return {r.wall_s,
+          static_cast<double>(r.env_steps),
+          r.env_steps_per_s,
+          static_cast<double>(r.actors),
           static_cast<double>(r.actor_policy_version),
-          static_cast<double>(r.learner_updates), r.updates_per_s, static_cast<double>(r.policy_version),
-          r.critic_loss, r.actor_loss, r.mean_q, static_cast<double>(r.replay_size),
-          static_cast<double>(r.demo_count), r.replay_samples_per_s, r.train_return,
-          r.train_sparse_return, r.eval_return, r.eval_success, static_cast<double>(r.eval_episodes),
-          static_cast<double>(r.discriminator_version), r.disc_expert_accuracy,
-          r.disc_policy_accuracy, static_cast<double>(r.rejected)};
+          static_cast<double>(r.learner_updates),
+          r.updates_per_s,
+          static_cast<double>(r.policy_version),
+          r.critic_loss,
+          r.actor_loss,
+          r.mean_q,
+          static_cast<double>(r.replay_size),
+          static_cast<double>(r.demo_count),
+          r.replay_samples_per_s,
+          r.train_return,
+          r.train_sparse_return,
+          r.eval_return,
+          r.eval_success,
+          static_cast<double>(r.eval_episodes),
+          static_cast<double>(r.discriminator_version),
+          r.disc_expert_accuracy,
+          r.disc_policy_accuracy,
+          static_cast<double>(r.rejected),
+          static_cast<double>(r.replay_inserts),
+          static_cast<double>(r.replay_rejects)};
+}
+
+void RestartSafeCounts::Update(const std::string& sender, uint64_t incarnation, uint64_t count) {
+  auto [it, fresh] = senders_.try_emplace(sender);
+  Sender& s = it->second;
+  if (!fresh && incarnation < s.incarnation) return;  // a late sample of a finished incarnation
+  if (!fresh && incarnation > s.incarnation) {
+    s.finished += s.count;  // the restarted sender counts from 0 again
+    s.count = 0;
+  }
+  s.incarnation = incarnation;
+  s.count = std::max(s.count, count);
+}
+
+uint64_t RestartSafeCounts::Total(const std::string& sender) const {
+  const auto it = senders_.find(sender);
+  return it == senders_.end() ? 0 : it->second.finished + it->second.count;
 }
 
 StatsCollector::StatsCollector(dds::Node& node, size_t window)
@@ -62,13 +116,18 @@ void StatsCollector::Poll() {
     latest_.mean_q = s.mean_q;
   });
   actors_.TakeValid(v_actors_, [&](const dds::ActorStats& s) {
-    actor_state_[std::string(dds::GetString(s.header.sender_id))] = {s.env_steps, s.env_steps_per_s,
-                                                                     s.evaluation, s.policy_version};
+    const std::string id(dds::GetString(s.header.sender_id));
+    actor_steps_.Update(id, s.header.incarnation, s.env_steps);
+    actor_state_[id] = {actor_steps_.Total(id), s.env_steps_per_s, s.evaluation, s.policy_version};
   });
   replay_.TakeValid(v_replay_, [&](const dds::ReplayStats& s) {
     latest_.replay_size = s.size;
     latest_.demo_count = s.demo_count;
     latest_.replay_samples_per_s = s.samples_per_s;
+    latest_.replay_inserts = s.total_inserts;
+    uint64_t rejects = 0;
+    for (const auto& r : dds::View(s.rejects)) rejects += static_cast<uint64_t>(r.value);
+    latest_.replay_rejects = rejects;
   });
   discriminator_.TakeValid(v_disc_, [&](const dds::DiscriminatorStats& s) {
     latest_.discriminator_version = s.version;

@@ -17,7 +17,7 @@ namespace apprentice::tools {
 
 struct MonitorRow {
   double wall_s = 0;
-  uint64_t env_steps = 0;          // sum over training actors
+  uint64_t env_steps = 0;  // sum over training actors, restarts included (never decreases)
   double env_steps_per_s = 0;
   int actors = 0;
   uint64_t actor_policy_version = 0;  // oldest policy version any training actor acts with
@@ -35,6 +35,28 @@ struct MonitorRow {
   uint64_t discriminator_version = 0;
   double disc_expert_accuracy = 0, disc_policy_accuracy = 0;
   uint64_t rejected = 0;           // stats samples this monitor rejected
+  uint64_t replay_inserts = 0;     // ReplayStats.total_inserts: agent steps the replay took
+  uint64_t replay_rejects = 0;     // sum of the replay server's reject counters
+};
+
+// A counter each sender publishes from its own start (e.g. an actor's env_steps): the sum over
+// senders, kept from going backwards when a sender restarts. Per sender id, the last count of
+// every finished incarnation (header.incarnation: the node's start time) is kept and the newest
+// incarnation's count added to it. Samples of an older incarnation than the newest seen are
+// ignored.
+class RestartSafeCounts {
+ public:
+  void Update(const std::string& sender, uint64_t incarnation, uint64_t count);
+  // finished incarnations + the current count, of one sender (0 when never seen).
+  uint64_t Total(const std::string& sender) const;
+
+ private:
+  struct Sender {
+    uint64_t incarnation = 0;
+    uint64_t count = 0;     // of the current incarnation
+    uint64_t finished = 0;  // sum of the last counts of earlier incarnations
+  };
+  std::map<std::string, Sender> senders_;
 };
 
 // Column names and values, in the same order; the CSV header and the JSONL keys.
@@ -73,6 +95,7 @@ class StatsCollector {
     uint64_t policy_version;
   };
   std::map<std::string, ActorState> actor_state_;
+  RestartSafeCounts actor_steps_;
   std::deque<double> train_returns_, train_sparse_, eval_returns_, eval_success_;
 };
 

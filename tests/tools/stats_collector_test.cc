@@ -1,0 +1,103 @@
+// The collector's env_steps sum never goes backwards when an actor restarts: the last count of a
+// finished incarnation is kept and the new incarnation's count added to it.
+#include "tools/stats_collector.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "core/dds/node.h"
+#include "core/dds/writer.h"
+#include "tests/common/subprocess.h"
+
+namespace apprentice::tools {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(RestartSafeCountsTest, KeepsTheLastCountOfAFinishedIncarnation) {
+  RestartSafeCounts c;
+  c.Update("actor-0", 100, 500);
+  c.Update("actor-0", 100, 25372);
+  EXPECT_EQ(c.Total("actor-0"), 25372u);
+  c.Update("actor-0", 200, 10);  // restarted: counts from 0 again
+  EXPECT_EQ(c.Total("actor-0"), 25382u);
+  c.Update("actor-0", 100, 25400);  // a late sample of the finished incarnation: ignored
+  EXPECT_EQ(c.Total("actor-0"), 25382u);
+  c.Update("actor-0", 200, 14264);
+  EXPECT_EQ(c.Total("actor-0"), 25372u + 14264u);
+  c.Update("actor-0", 200, 14000);  // reordered within an incarnation: no step back either
+  EXPECT_EQ(c.Total("actor-0"), 25372u + 14264u);
+  c.Update("actor-1", 150, 7);
+  EXPECT_EQ(c.Total("actor-1"), 7u);
+  EXPECT_EQ(c.Total("actor-0"), 25372u + 14264u);
+  EXPECT_EQ(c.Total("actor-9"), 0u);
+}
+
+// Waits until the collector's row satisfies pred (the samples travel over DDS).
+template <typename Pred>
+MonitorRow PollUntil(StatsCollector& collector, Pred pred) {
+  MonitorRow row;
+  for (int i = 0; i < 200; ++i) {
+    collector.Poll();
+    row = collector.Row(0);
+    if (pred(row)) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  return row;
+}
+
+TEST(StatsCollectorTest, TwoIncarnationsOfOneActor) {
+  const std::string run = apprentice::testing::UniqueRunId("collector");
+  dds::Node monitor({0, run, "monitor-0"});
+  StatsCollector collector(monitor);
+  {
+    dds::Node first({0, run, "actor-0"});
+    dds::Writer<dds::ActorStats> writer(first);
+    ASSERT_TRUE(writer.WaitForReaders(1, 10s));
+    dds::ActorStats s{};
+    s.env_steps = 25372;
+    writer.Write(s);
+    const MonitorRow row =
+        PollUntil(collector, [](const MonitorRow& r) { return r.env_steps > 0; });
+    EXPECT_EQ(row.env_steps, 25372u);
+  }
+  std::this_thread::sleep_for(2ms);  // the incarnation is the node's start time in ns
+  dds::Node second({0, run, "actor-0"});
+  ASSERT_GT(second.incarnation(), 0u);
+  dds::Writer<dds::ActorStats> writer(second);
+  ASSERT_TRUE(writer.WaitForReaders(1, 10s));
+  dds::ActorStats s{};
+  s.env_steps = 14264;
+  writer.Write(s);
+  const MonitorRow row =
+      PollUntil(collector, [](const MonitorRow& r) { return r.env_steps != 25372u; });
+  EXPECT_EQ(row.env_steps, 25372u + 14264u);
+  EXPECT_EQ(row.actors, 1);
+}
+
+TEST(StatsCollectorTest, ReplayInsertsColumn) {
+  const std::string run = apprentice::testing::UniqueRunId("collector_replay");
+  dds::Node monitor({0, run, "monitor-0"});
+  StatsCollector collector(monitor);
+  dds::Node replay({0, run, "replay-0"});
+  dds::Writer<dds::ReplayStats> writer(replay);
+  ASSERT_TRUE(writer.WaitForReaders(1, 10s));
+  dds::ReplayStats s{};
+  s.total_inserts = 1234;
+  writer.Write(s);
+  const MonitorRow row =
+      PollUntil(collector, [](const MonitorRow& r) { return r.replay_inserts > 0; });
+  EXPECT_EQ(row.replay_inserts, 1234u);
+  const auto cols = RowColumns();
+  const auto values = RowValues(row);
+  ASSERT_EQ(cols.size(), values.size());
+  const auto it = std::find(cols.begin(), cols.end(), "replay_inserts");
+  ASSERT_NE(it, cols.end());
+  EXPECT_DOUBLE_EQ(values[static_cast<size_t>(it - cols.begin())], 1234.0);
+}
+
+}  // namespace
+}  // namespace apprentice::tools
