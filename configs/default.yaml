@@ -49,5 +49,5 @@ learner:
   pretrain: {steps: 2000, actor: true}
   bc: {weight: 0.5, q_filter: true}
   publish_every: 100
-  checkpoint: {every_s: 120}
+  checkpoint: {every_s: 30}
 budget: {env_steps: 400000, wall_s: 600}

@@ -44,5 +44,5 @@ learner:
   table: uniform
   updates_per_env_step: 4
   publish_every: 100
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
 budget: {env_steps: 200000, wall_s: 3600}

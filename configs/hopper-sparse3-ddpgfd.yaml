@@ -62,5 +62,5 @@ learner:
   # overestimated Q (critic loss 0.14 → 200 within 14k updates); with them it stays ~0.05.
   td3: {twin_critics: true, target_noise: 0.2, noise_clip: 0.5, policy_delay: 2}
   publish_every: 100
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
 budget: {env_steps: 200000, wall_s: 3600}

@@ -39,5 +39,5 @@ learner:
   table: uniform
   updates_per_env_step: 1
   publish_every: 100
-  checkpoint: {every_s: 120}
+  checkpoint: {every_s: 30}
 budget: {env_steps: 50000, wall_s: 600}

@@ -43,5 +43,5 @@ learner:
   table: uniform
   updates_per_env_step: 2
   publish_every: 100
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
 budget: {env_steps: 200000, wall_s: 3600}

@@ -54,7 +54,7 @@ learner:
   pretrain: {steps: 2000, actor: true}
   bc: {weight: 0.5, q_filter: true}
   publish_every: 100
-  checkpoint: {every_s: 120}
+  checkpoint: {every_s: 30}
   shaping:
     lambda1: 0.1                     # POfD's value; r' = r + λ1·(−log D_w), −log D_w = softplus(l)
   discriminator_stale_s: 30          # no new weights for this long: discriminator_stale = 1

@@ -55,5 +55,5 @@ learner:
   pretrain: {steps: 3000, actor: true}
   bc: {weight: 0.5, q_filter: true}
   publish_every: 100
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
 budget: {env_steps: 200000, wall_s: 3600}

@@ -40,5 +40,5 @@ learner:
   td3: {twin_critics: true, target_noise: 0.2, noise_clip: 0.5, policy_delay: 2}
   updates_per_env_step: 1
   publish_every: 100
-  checkpoint: {every_s: 120}
+  checkpoint: {every_s: 30}
 budget: {env_steps: 50000, wall_s: 600}

@@ -59,5 +59,5 @@ learner:
   # insertion (overestimation from the demo pretraining, as on Hopper).
   td3: {twin_critics: true, target_noise: 0.2, noise_clip: 0.5, policy_delay: 2}
   publish_every: 100
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
 budget: {env_steps: 150000, wall_s: 3600}

@@ -52,7 +52,7 @@ struct DdpgfdSettings {
   uint32_t request_timeout_ms = 1000;
   int prefetch = 2;
   std::string checkpoint_path;        // default <run.dir>/checkpoints/learner.ckpt
-  double checkpoint_every_s = 300.0;  // ≤ 0: only on signal, command and exit
+  double checkpoint_every_s = 30.0;  // ≤ 0: only on signal, command and exit
   uint64_t seed = 1;
   // POfD shaping r' = w_env·r − λ1·log D_w(s, a) of every sampled step (learner.shaping.*, λ1 over
   // env steps; core/shaping). Off (λ1 = 0) by default for the whole family.

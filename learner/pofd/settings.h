@@ -74,7 +74,7 @@ struct OnPolicySettings {
   double collect_timeout_s = 60;         // longest wait for one batch before a warning
   double stats_period_s = 1;
   std::string checkpoint_path;  // "" turns checkpoints off
-  double checkpoint_every_s = 300;
+  double checkpoint_every_s = 30;
   uint64_t seed = 1;
   bool uses_discriminator() const {
     return optimiser != Optimiser::kBc && shaping.uses_discriminator();
