@@ -108,6 +108,7 @@ total=$((total + 1))
 name2=$name-2
 scripts/launch_cluster.sh --no-setup --name "$name2" --cores 1 --set budget.wall_s=120 "${overrides[@]}" >"$log" 2>&1 &
 launcher=$!
+disown "$launcher"  # its death by SIGKILL is the point: no job notice
 wait_for 60 test -s "runs/$name2/monitor.csv"
 sleep 3
 kill -KILL "$launcher"
