@@ -1,12 +1,15 @@
 #include "actor/actor.h"
 
 #include <chrono>
+#include <iterator>
 #include <thread>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
 #include "core/common/error.h"
 #include "core/common/signals.h"
+#include "core/dds/dds_error.h"
 #include "core/dds/sequence.h"
 
 namespace apprentice::actor {
@@ -52,7 +55,8 @@ Actor::Actor(dds::Node& node, const Config& config, ActorIdentity identity)
       episode_dense_(settings_.num_envs, 0.0),
       episode_sparse_(settings_.num_envs, 0.0),
       episode_length_(settings_.num_envs, 0),
-      stats_ticker_(std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))) {
+      stats_ticker_(std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))),
+      require_reader_(settings_.wait_for_replay_s > 0) {
   spdlog::info("actor {} of {}: task {} (obs {}, act {}), {} envs, chunks of {}, noise σ {:.3f}",
                identity.index, identity.count, settings_.task, envs_.spec().obs_dim, envs_.spec().act_dim,
                settings_.num_envs, settings_.chunk_length, noise_.sigma());
@@ -81,13 +85,102 @@ void Actor::PublishChunk(int env) {
   }
   counters_.publish_wait_s += std::chrono::duration<double>(Clock::now() - start).count();
   if (sent) {
-    ++counters_.chunks_published;
+    ++counters_.chunks_written;
+    ++counters_.chunks_in_flight;
+    counters_.steps_in_flight += static_cast<uint64_t>(data.steps());
   } else {
-    ++counters_.chunks_dropped;
-    spdlog::warn("dropped a chunk of env {} after {:.1f} s of flow control{}", env,
-                 std::chrono::duration<double>(Clock::now() - start).count(), stop_ ? " (stopping)" : "");
+    counters_.steps_dropped += static_cast<uint64_t>(data.steps());
+    Drop(1, stop_ ? "its write blocked on flow control (stopping)"
+                  : "its write blocked on flow control for actor.publish_timeout_s");
   }
   assembler_.Restart(env);
+}
+
+void Actor::DropInFlight(const char* why) {
+  counters_.steps_dropped += counters_.steps_in_flight;
+  counters_.steps_in_flight = 0;
+  const uint64_t chunks = counters_.chunks_in_flight;
+  counters_.chunks_in_flight = 0;
+  Drop(chunks, why);
+}
+
+void Actor::Drop(uint64_t chunks, const char* why) {
+  if (chunks == 0) return;
+  counters_.chunks_dropped += chunks;
+  // Loud, but at most every 5 s when chunks keep going (no replay server in a benchmark).
+  static constexpr auto kQuiet = std::chrono::seconds(5);
+  const auto now = Clock::now();
+  if (last_drop_log_ != Clock::time_point{} && now - last_drop_log_ < kQuiet) return;
+  last_drop_log_ = now;
+  spdlog::error("DROPPED {} trajectory chunk(s) ({} env steps at most): {}; {} dropped in all",
+                chunks, chunks * static_cast<uint64_t>(settings_.chunk_length), why,
+                counters_.chunks_dropped);
+}
+
+int Actor::SettleDelivery(std::chrono::milliseconds wait) {
+  // Acknowledged by every matched reader (also true with none matched: checked below).
+  const bool acked = counters_.chunks_in_flight > 0 && chunk_writer_.WaitForAcks(wait);
+  dds_publication_matched_status_t m{};
+  dds::CheckDds(dds_get_publication_matched_status(chunk_writer_.handle(), &m),
+                "publication status");
+  // Readers that went away since the last look: total counts matches, current what is left.
+  const int64_t unmatched =
+      (int64_t{m.total_count} - matched_total_) - (int64_t{m.current_count} - matched_current_);
+  matched_total_ = m.total_count;
+  matched_current_ = static_cast<int32_t>(m.current_count);
+  if (counters_.chunks_in_flight == 0) return matched_current_;
+  if (unmatched > 0) {
+    // Cyclone forgets what it held for a reader that is gone; the data will not come back.
+    DropInFlight(
+        "the replay server's chunk reader went away before acknowledging them (its DDS lease "
+        "expired: stopped or dead)");
+  } else if (matched_current_ == 0) {
+    if (!require_reader_) {
+      DropInFlight("no replay server is matched (actor.wait_for_replay_s 0)");
+    }
+  } else if (acked) {
+    counters_.chunks_published += counters_.chunks_in_flight;
+    counters_.chunks_in_flight = 0;
+    counters_.steps_published += counters_.steps_in_flight;
+    counters_.steps_in_flight = 0;
+  }
+  return matched_current_;
+}
+
+void Actor::AwaitDelivery() {
+  const auto backlog = static_cast<uint64_t>(settings_.publish_backlog);
+  auto room = [&](int readers) {
+    return counters_.chunks_in_flight < backlog && (readers > 0 || !require_reader_);
+  };
+  if (room(SettleDelivery(std::chrono::milliseconds(0)))) return;
+  const auto start = Clock::now();
+  blocked_since_ = start;
+  const auto timeout = std::chrono::duration<double>(settings_.publish_timeout_s);
+  auto next_log = start + std::chrono::seconds(5);
+  bool gave_up = false;
+  for (;;) {
+    const int readers = SettleDelivery(std::chrono::milliseconds(20));
+    if (room(readers) || ShouldStop()) break;
+    if (counters_.chunks_in_flight == 0 || readers == 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (stats_ticker_.Due()) PublishStats(false);
+    const auto now = Clock::now();
+    if (!gave_up && now - start >= timeout && counters_.chunks_in_flight > 0) {
+      DropInFlight("the replay server did not acknowledge them within actor.publish_timeout_s");
+      gave_up = true;
+    }
+    if (now >= next_log) {
+      spdlog::warn("blocked for {:.0f} s: {} chunk(s) unacknowledged, {} replay reader(s) matched",
+                   std::chrono::duration<double>(now - start).count(), counters_.chunks_in_flight,
+                   readers);
+      next_log = now + std::chrono::seconds(10);
+    }
+  }
+  const double blocked = std::chrono::duration<double>(Clock::now() - start).count();
+  counters_.blocked_s += blocked;
+  blocked_since_.reset();
+  if (blocked >= 1.0)
+    spdlog::info("resumed stepping after {:.1f} s blocked on the replay server", blocked);
 }
 
 void Actor::PublishAllPartial() {
@@ -127,11 +220,24 @@ void Actor::PublishStats(bool final) {
   s.chunks_published = counters_.chunks_published;
   s.chunks_dropped = counters_.chunks_dropped;
   s.publish_wait_s = counters_.publish_wait_s;
-  std::vector<dds::NamedValue> extra(2);
-  dds::SetString(extra[0].name, "noise_sigma");
-  extra[0].value = noise_.sigma();
-  dds::SetString(extra[1].name, "rejected_samples");
-  extra[1].value = static_cast<double>(rejects_.Total());
+  // Includes a wait in progress (stats go out from inside it).
+  const double blocked_s =
+      counters_.blocked_s +
+      (blocked_since_ ? std::chrono::duration<double>(Clock::now() - *blocked_since_).count() : 0);
+  const std::pair<const char*, double> values[] = {
+      {"noise_sigma", noise_.sigma()},
+      {"rejected_samples", static_cast<double>(rejects_.Total())},
+      {"blocked_s", blocked_s},
+      {"chunks_in_flight", static_cast<double>(counters_.chunks_in_flight)},
+      {"chunks_written", static_cast<double>(counters_.chunks_written)},
+      {"steps_published", static_cast<double>(counters_.steps_published)},
+      {"steps_dropped", static_cast<double>(counters_.steps_dropped)},
+  };
+  std::vector<dds::NamedValue> extra(std::size(values));
+  for (size_t i = 0; i < extra.size(); ++i) {
+    dds::SetString(extra[i].name, values[i].first);
+    extra[i].value = values[i].second;
+  }
   dds::Borrow(s.extra, extra);
   stats_writer_.Write(s);
   stats_dense_sum_ = stats_sparse_sum_ = 0;
@@ -173,6 +279,8 @@ void Actor::Run(uint64_t max_env_steps) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
+    AwaitDelivery();
+    if (stop_ || TerminationRequested()) break;
     if (settings_.lockstep_steps > 0) {
       // Lockstep: exactly lockstep_steps env steps with each version, then wait for the next
       // (the on-policy learner's batch of that version). Which weights act on which step then
@@ -231,12 +339,15 @@ void Actor::Run(uint64_t max_env_steps) {
     if (stats_ticker_.Due()) PublishStats(false);
   }
   PublishAllPartial();
+  SettleDelivery(std::chrono::seconds(2));
+  DropInFlight("not acknowledged by the replay server when the actor stopped");
   PublishStats(true);
-  chunk_writer_.WaitForAcks(std::chrono::seconds(2));
   const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
-  spdlog::info("actor stopping: {} env steps, {} episodes, {} chunks ({} dropped), steps_per_s={:.1f}",
-               counters_.env_steps, counters_.episodes, counters_.chunks_published, counters_.chunks_dropped,
-               seconds > 0 ? counters_.env_steps / seconds : 0.0);
+  spdlog::info(
+      "actor stopping: {} env steps, {} episodes, {} chunks delivered ({} dropped), "
+      "blocked_s={:.1f}, steps_per_s={:.1f}",
+      counters_.env_steps, counters_.episodes, counters_.chunks_published, counters_.chunks_dropped,
+      counters_.blocked_s, seconds > 0 ? counters_.env_steps / seconds : 0.0);
 }
 
 }  // namespace apprentice::actor

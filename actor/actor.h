@@ -5,12 +5,22 @@
 // Per step: poll control and weights (non-blocking) → act (random until the first weights,
 // if so configured) → noise → BatchedEnv::Step → record each env's step; publish every full
 // chunk. When new weights arrive, partial chunks are published first, so every chunk's
-// policy_version is the one that produced all of its steps. Flow control: a chunk whose write
-// blocks is retried until actor.publish_timeout_s, then dropped and counted.
+// policy_version is the one that produced all of its steps.
+//
+// Delivery and backpressure: a chunk counts as published only once the replay server's reader
+// acknowledged it (reliable DDS acknowledgements); until then it is in flight. Before each step
+// the actor settles acknowledgements; while actor.publish_backlog chunks are in flight, or no
+// replay server is matched at all, it stops stepping and waits (polling control, publishing
+// stats; the time is ActorStats extra blocked_s). Chunks in flight when the server's reader goes
+// away (its DDS lease expired: stopped or dead for longer than the lease, 10 s by default) are
+// lost and counted as dropped; so are chunks still unacknowledged after actor.publish_timeout_s
+// of waiting, and a chunk whose write blocked that long. Every drop is logged as an error.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -34,8 +44,16 @@ struct ActorIdentity {
 };
 
 struct ActorCounters {
-  uint64_t env_steps = 0, episodes = 0, chunks_published = 0, chunks_dropped = 0;
-  double publish_wait_s = 0;
+  uint64_t env_steps = 0, episodes = 0;
+  uint64_t chunks_written = 0;    // handed to DDS
+  uint64_t chunks_published = 0;  // acknowledged by the replay server's reader
+  uint64_t chunks_in_flight = 0;  // written, not acknowledged yet
+  uint64_t chunks_dropped = 0;    // never acknowledged and given up (see the file comment)
+  uint64_t steps_published = 0;   // env steps in acknowledged chunks
+  uint64_t steps_in_flight = 0;
+  uint64_t steps_dropped = 0;
+  double publish_wait_s = 0;  // inside blocked writes
+  double blocked_s = 0;       // not stepping: backlog full or no replay server
 };
 
 // Not thread-safe: one thread calls Run().
@@ -53,6 +71,15 @@ class Actor {
   // count: wait for one (actor.wait_for_replay_s; Error(kTimeout) when none comes).
   void WaitForChunkReader();
   void PublishChunk(int env);
+  // Moves the chunks the replay server acknowledged from in flight to published (waiting at
+  // most `wait` for acknowledgements); chunks in flight when a reader went away are dropped.
+  // Returns the number of matched chunk readers.
+  int SettleDelivery(std::chrono::milliseconds wait);
+  // Backpressure: returns when fewer than actor.publish_backlog chunks are in flight and a
+  // replay server is matched (or none is required), or when stopping.
+  void AwaitDelivery();
+  void Drop(uint64_t chunks, const char* why);  // counts and logs (loudly)
+  void DropInFlight(const char* why);
   void PublishAllPartial();
   void PublishEpisode(int env, const envs::StepResult& last);
   void PublishStats(bool final);
@@ -83,6 +110,12 @@ class Actor {
   runtime::RateMeter step_rate_;
   runtime::Ticker stats_ticker_;
   bool paused_ = false, stop_ = false;
+  // With actor.wait_for_replay_s 0 (benchmarks) the actor steps without a replay server.
+  bool require_reader_ = true;
+  int32_t matched_current_ = 0;  // the chunk writer's publication-matched counts, last seen
+  uint32_t matched_total_ = 0;
+  std::chrono::steady_clock::time_point last_drop_log_{};
+  std::optional<std::chrono::steady_clock::time_point> blocked_since_;  // while in AwaitDelivery
 };
 
 }  // namespace apprentice::actor

@@ -36,9 +36,9 @@ ActorSettings ReadActorSettings(const Config& c) {
       "actor.noise.spread", 1.0, {"actor i of N uses scale · spread^(−i/(N−1)) (Ape-X style spread)", 1});
   s.ou_theta = c.Get<double>("actor.noise.ou_theta", 0.15, {"Ornstein–Uhlenbeck mean reversion θ", 0});
   s.publish_timeout_s = c.Get<double>("actor.publish_timeout_s", 30.0,
-                                      {"longest wait on flow control before a chunk is dropped (s)", 1e-3});
+                                      {"longest wait for the replay server (acknowledgements, flow control) before the chunks in flight are dropped (s)", 1e-3});
   s.publish_backlog = c.Get<int>("actor.publish_backlog", s.publish_backlog,
-                                 {"chunks the writer may hold unacknowledged before it blocks", 1});
+                                 {"chunks in flight (not yet acknowledged by the replay server) before the actor stops stepping", 1});
   s.wait_for_replay_s = c.Get<double>("actor.wait_for_replay_s", s.wait_for_replay_s,
                                       {"at start, longest wait for a replay server before exit 1 (s; 0: start at once)", 0});
   s.lockstep_steps = c.Get<uint64_t>(

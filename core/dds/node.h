@@ -36,10 +36,14 @@ inline constexpr uint32_t kMaxDomainId = 231;
 // unacknowledged (WhcHigh) and the reader side acknowledges up to 256 samples into its delivery
 // queue, so an actor would run hundreds of chunks ahead and the updates-per-env-step ratio would
 // not hold. Here: WhcHigh 128 kB (~50 Hopper chunks; 32 kB halves the chunk rate, 128 kB keeps
-// ~0.9 of it), delivery queue 16. APPRENTICE_BULK_DDS_CONFIG replaces this text (e.g. for a LAN).
+// ~0.9 of it), delivery queue 16. Heartbeats every 5 ms (Cyclone: 100 ms) while data is
+// unacknowledged: an actor stops stepping while actor.publish_backlog chunks are unacknowledged,
+// and readers acknowledge only in answer to a heartbeat; at 100 ms a Hopper actor made ~740 env
+// steps/s instead of ~6500. APPRENTICE_BULK_DDS_CONFIG replaces this text (e.g. for a LAN).
 inline constexpr const char* kDefaultBulkDomainConfig =
     "<Internal><DeliveryQueueMaxSamples>16</DeliveryQueueMaxSamples>"
-    "<Watermarks><WhcHigh>128kB</WhcHigh></Watermarks></Internal>";
+    "<Watermarks><WhcHigh>128kB</WhcHigh></Watermarks>"
+    "<HeartbeatInterval min=\"1 ms\" minsched=\"2 ms\">5 ms</HeartbeatInterval></Internal>";
 const std::string& BulkDomainConfig();
 
 // Invariant: every Writer/Reader made from a Node is destroyed before the Node.

@@ -39,3 +39,9 @@ target_compile_definitions(learner_backpressure_test PRIVATE
   APPRENTICE_ACTOR_BIN="$<TARGET_FILE:apprentice-actor>"
   APPRENTICE_REPLAY_BIN="$<TARGET_FILE:apprentice-replay-server>")
 add_dependencies(learner_backpressure_test apprentice-actor apprentice-replay-server)
+apprentice_test(learner_replay_stall_test SOURCES replay_stall_test.cc
+  DEPS apprentice_learner LABELS integration TIMEOUT 90)
+target_compile_definitions(learner_replay_stall_test PRIVATE
+  APPRENTICE_ACTOR_BIN="$<TARGET_FILE:apprentice-actor>"
+  APPRENTICE_REPLAY_BIN="$<TARGET_FILE:apprentice-replay-server>")
+add_dependencies(learner_replay_stall_test apprentice-actor apprentice-replay-server)
