@@ -9,15 +9,7 @@ set -uo pipefail
 bin=$1 src=$2
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; sed 's/^/  | /' "$out" | tail -n 8; failures=$((failures + 1)); }
-expect() {  # code description command...
-  local want=$1 what=$2; shift 2
-  timeout 60 "$@" >"$out" 2>&1
-  local got=$?
-  [ "$got" = "$want" ] || fail "$what: exit $got, expected $want ($*)"
-}
-says() { grep -qF -- "$1" "$out" || fail "expected the message to contain: $1"; }
+source "$src/tests/common/expect.sh"
 
 default=$src/configs/default.yaml
 pofd=$src/configs/hopper-sparse3-pofd-ppo.yaml

@@ -8,14 +8,8 @@ set -uo pipefail
 bin=$1 src=$2
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; sed 's/^/  | /' "$out" | tail -n 8; failures=$((failures + 1)); }
-expect() {  # code description command...
-  local want=$1 what=$2; shift 2
-  timeout 30 "$@" >"$out" 2>&1
-  local got=$?
-  [ "$got" = "$want" ] || fail "$what: exit $got, expected $want ($*)"
-}
+EXPECT_TIMEOUT=30
+source "$src/tests/common/expect.sh"
 
 for b in apprentice-actor apprentice-learner apprentice-replay-server apprentice-discriminator; do
   expect 0 "$b --help" "$bin/$b" --help

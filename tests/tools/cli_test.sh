@@ -10,14 +10,8 @@ bin=$1 src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$src"
-failures=0
-fail() { echo "FAIL: $*"; sed 's/^/  | /' "$tmp/out" | tail -n 8; failures=$((failures + 1)); }
-expect() {  # code description command...   (output in $tmp/out)
-  local want=$1 what=$2; shift 2
-  timeout 60 "$@" >"$tmp/out" 2>&1
-  local got=$?
-  [ "$got" = "$want" ] || fail "$what: exit $got, expected $want ($*)"
-}
+out=$tmp/out
+source "$src/tests/common/expect.sh"
 run=cli-tools-$$
 touch "$tmp/file"  # a regular file: "$tmp/file/x" can never be created (even by root)
 version=$(sed -nE 's/^project\(apprentice VERSION ([0-9.]+).*/\1/p' CMakeLists.txt)
