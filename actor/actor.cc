@@ -1,11 +1,12 @@
 #include "actor/actor.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
+#include <filesystem>
 #include <iterator>
 #include <thread>
 #include <utility>
-
-#include <spdlog/spdlog.h>
 
 #include "core/common/error.h"
 #include "core/common/signals.h"
@@ -42,10 +43,11 @@ Actor::Actor(dds::Node& node, const Config& config, ActorIdentity identity)
                     dds::TopicTraits<dds::TrajectoryChunk>::kKind, ChunkQos(settings_)),
       episode_writer_(node),
       stats_writer_(node),
-      assembler_(settings_.num_envs, envs_.spec().obs_dim, envs_.spec().act_dim, settings_.chunk_length,
-                 policy_.kind() == policy::PolicyKind::kGaussian),
+      assembler_(settings_.num_envs, envs_.spec().obs_dim, envs_.spec().act_dim,
+                 settings_.chunk_length, policy_.kind() == policy::PolicyKind::kGaussian),
       noise_(settings_.noise,
-             NoiseScaleForActor(settings_.noise_scale, settings_.noise_spread, identity.index, identity.count),
+             NoiseScaleForActor(settings_.noise_scale, settings_.noise_spread, identity.index,
+                                identity.count),
              settings_.ou_theta, settings_.num_envs, envs_.spec().act_low, envs_.spec().act_high),
       rng_(settings_.seed * 1000003ULL + static_cast<uint64_t>(identity.index)),
       obs_before_(size_t(settings_.num_envs) * envs_.spec().obs_dim),
@@ -55,11 +57,48 @@ Actor::Actor(dds::Node& node, const Config& config, ActorIdentity identity)
       episode_dense_(settings_.num_envs, 0.0),
       episode_sparse_(settings_.num_envs, 0.0),
       episode_length_(settings_.num_envs, 0),
-      stats_ticker_(std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))),
+      stats_ticker_(
+          std::chrono::milliseconds(static_cast<int64_t>(settings_.stats_period_s * 1000))),
       require_reader_(settings_.wait_for_replay_s > 0) {
   spdlog::info("actor {} of {}: task {} (obs {}, act {}), {} envs, chunks of {}, noise σ {:.3f}",
-               identity.index, identity.count, settings_.task, envs_.spec().obs_dim, envs_.spec().act_dim,
-               settings_.num_envs, settings_.chunk_length, noise_.sigma());
+               identity.index, identity.count, settings_.task, envs_.spec().obs_dim,
+               envs_.spec().act_dim, settings_.num_envs, settings_.chunk_length, noise_.sigma());
+  if (!identity_.counters_path.empty()) {
+    const std::filesystem::path parent =
+        std::filesystem::path(identity_.counters_path).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    saved_counters_ = std::make_unique<PersistentCounters>(identity_.counters_path, "APRACTOR", 7);
+    if (identity_.resume_counters) {
+      const PersistentCounters& p = *saved_counters_;
+      // What the previous process of this actor had stepped, acknowledged and dropped; its
+      // chunks in flight were lost with it (the replay server may still have inserted them).
+      counters_.env_steps = p.previous(0);
+      counters_.episodes = p.previous(1);
+      counters_.chunks_written = p.previous(2);
+      counters_.chunks_published = p.previous(3);
+      counters_.chunks_dropped = p.previous(4);
+      counters_.steps_published = p.previous(5);
+      counters_.steps_dropped = p.previous(6);
+      counters_resumed_ = true;
+      spdlog::info("going on counting from {}: {} env steps, {} acknowledged, {} dropped",
+                   identity_.counters_path, counters_.env_steps, counters_.steps_published,
+                   counters_.steps_dropped);
+    }
+    SaveCounters();
+  }
+}
+
+void Actor::SaveCounters() {
+  if (!saved_counters_) return;
+  PersistentCounters& p = *saved_counters_;
+  p.Set(0, counters_.env_steps);
+  p.Set(1, counters_.episodes);
+  p.Set(2, counters_.chunks_written);
+  p.Set(3, counters_.chunks_published);
+  p.Set(4, counters_.chunks_dropped);
+  p.Set(5, counters_.steps_published);
+  p.Set(6, counters_.steps_dropped);
 }
 
 bool Actor::ShouldStop() {
@@ -144,6 +183,7 @@ int Actor::SettleDelivery(std::chrono::milliseconds wait) {
     counters_.steps_published += counters_.steps_in_flight;
     counters_.steps_in_flight = 0;
   }
+  SaveCounters();
   return matched_current_;
 }
 
@@ -216,7 +256,8 @@ void Actor::PublishStats(bool final) {
   s.mean_dense_return = stats_episodes_ ? stats_dense_sum_ / stats_episodes_ : 0.0;
   s.mean_sparse_return = stats_episodes_ ? stats_sparse_sum_ / stats_episodes_ : 0.0;
   s.policy_version = weights_.version();
-  s.weight_version_lag = weights_.newest_seen() - std::min(weights_.newest_seen(), weights_.version());
+  s.weight_version_lag =
+      weights_.newest_seen() - std::min(weights_.newest_seen(), weights_.version());
   s.chunks_published = counters_.chunks_published;
   s.chunks_dropped = counters_.chunks_dropped;
   s.publish_wait_s = counters_.publish_wait_s;
@@ -232,6 +273,9 @@ void Actor::PublishStats(bool final) {
       {"chunks_written", static_cast<double>(counters_.chunks_written)},
       {"steps_published", static_cast<double>(counters_.steps_published)},
       {"steps_dropped", static_cast<double>(counters_.steps_dropped)},
+      {"paused", paused_ ? 1.0 : 0.0},
+      // The counts above go on from an earlier process of this actor: they are totals.
+      {"counts_resumed", counters_resumed_ ? 1.0 : 0.0},
   };
   std::vector<dds::NamedValue> extra(std::size(values));
   for (size_t i = 0; i < extra.size(); ++i) {
@@ -276,7 +320,14 @@ void Actor::Run(uint64_t max_env_steps) {
   while (!ShouldStop()) {
     if (max_env_steps > 0 && counters_.env_steps >= max_env_steps) break;
     if (paused_) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      // Paused: no stepping, but chunks in flight are still settled and stats still go out
+      // (marked paused), so tools see a paused actor and its final acknowledged count.
+      if (counters_.chunks_in_flight > 0) {
+        SettleDelivery(std::chrono::milliseconds(20));
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      if (stats_ticker_.Due()) PublishStats(false);
       continue;
     }
     AwaitDelivery();
@@ -312,6 +363,7 @@ void Actor::Run(uint64_t max_env_steps) {
     }
     envs_.Step(actions_);
     counters_.env_steps += static_cast<uint64_t>(k);
+    SaveCounters();
     lockstep_steps_done_ += static_cast<uint64_t>(k);
     const auto results = envs_.results();
     const auto next = envs_.observations();
@@ -319,7 +371,8 @@ void Actor::Run(uint64_t max_env_steps) {
     for (int e = 0; e < k; ++e) {
       const auto& r = results[e];
       const bool ended = r.terminated || r.truncated;
-      const auto next_obs = ended ? finals.subspan(size_t(e) * n, n) : next.subspan(size_t(e) * n, n);
+      const auto next_obs =
+          ended ? finals.subspan(size_t(e) * n, n) : next.subspan(size_t(e) * n, n);
       assembler_.Record(e, std::span<const float>(obs_before_).subspan(size_t(e) * n, n),
                         std::span<const float>(actions_).subspan(size_t(e) * m, m),
                         log_probs_.empty() ? 0.0f : log_probs_[e], r, first_[e], next_obs);

@@ -22,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "actor/actor_settings.h"
@@ -29,6 +30,7 @@
 #include "actor/exploration.h"
 #include "actor/weights_follower.h"
 #include "core/common/config.h"
+#include "core/common/persistent_counters.h"
 #include "core/dds/node.h"
 #include "core/dds/writer.h"
 #include "core/envs/batched_env.h"
@@ -41,6 +43,10 @@ namespace apprentice::actor {
 struct ActorIdentity {
   int index = 0;  // this actor's number among the run's actors (spreads the noise scale)
   int count = 1;
+  // Where the step counters are kept so that they outlive the process ("": nowhere), and whether
+  // to go on counting from what that file holds (a restarted actor of the same run).
+  std::string counters_path;
+  bool resume_counters = false;
 };
 
 struct ActorCounters {
@@ -106,6 +112,10 @@ class Actor {
   double stats_dense_sum_ = 0, stats_sparse_sum_ = 0;
   uint64_t stats_episodes_ = 0;
   ActorCounters counters_;
+  // counters_ mirrored into identity_.counters_path (core/common/persistent_counters.h).
+  std::unique_ptr<PersistentCounters> saved_counters_;
+  bool counters_resumed_ = false;
+  void SaveCounters();
   uint64_t lockstep_steps_done_ = 0;  // env steps acted with the current version (lockstep mode)
   runtime::RateMeter step_rate_;
   runtime::Ticker stats_ticker_;

@@ -21,7 +21,7 @@ actor:
   noise: {type: gaussian, scale: 0.2, spread: 4}
 evaluator: {episodes: 3}
 replay:
-  checkpoint: {every_s: 120}
+  checkpoint: {every_s: 30}
   tables:
     prioritized:
       capacity: 300000

@@ -21,7 +21,7 @@ replay:
   obs_dim: 11
   act_dim: 3
   task: hopper-sparse3
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
   tables:
     prioritized: {enabled: false}
     uniform:

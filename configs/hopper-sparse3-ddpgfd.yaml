@@ -27,7 +27,7 @@ replay:
   task: hopper-sparse3
   demos: demos/hopper-sparse3.h5     # the server loads them into the never-evicted region
   max_request_wait_ms: 1000
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
   tables:
     prioritized:
       capacity: 1000000

@@ -26,7 +26,7 @@ actor:
   noise: {type: gaussian, scale: 0.2, spread: 4}
 evaluator: {episodes: 3}
 replay:
-  checkpoint: {every_s: 120}
+  checkpoint: {every_s: 30}
   tables:
     prioritized:
       capacity: 300000
@@ -64,5 +64,5 @@ discriminator:
   round_steps: 1000
   updates_per_round: 10
   min_policy_steps: 1000
-  checkpoint: {every_s: 120}
+  checkpoint: {every_s: 30}
 budget: {env_steps: 400000, wall_s: 600}

@@ -25,7 +25,7 @@ replay:
   act_dim: 1
   task: inverted-pendulum-sparse2
   demos: demos/inverted-pendulum-sparse2.h5
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
   tables:
     prioritized:
       capacity: 500000

@@ -19,7 +19,7 @@ replay:
   obs_dim: 4
   act_dim: 1
   task: inverted-pendulum
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
   tables:
     prioritized: {enabled: false}
     uniform:

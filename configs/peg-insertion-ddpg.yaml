@@ -20,7 +20,7 @@ replay:
   obs_dim: 26
   act_dim: 7
   task: peg-insertion
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
   tables:
     prioritized: {enabled: false}
     uniform:

@@ -24,7 +24,7 @@ replay:
   act_dim: 7
   task: peg-insertion
   demos: demos/peg-insertion.h5
-  checkpoint: {every_s: 300}
+  checkpoint: {every_s: 30}
   tables:
     prioritized:
       capacity: 500000

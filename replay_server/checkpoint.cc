@@ -1,13 +1,9 @@
 #include "replay_server/checkpoint.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
+#include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <type_traits>
+#include <regex>
+#include <set>
 
 #include "core/common/checksummed_file.h"
 #include "core/common/error.h"
@@ -15,81 +11,19 @@
 namespace apprentice::replay {
 namespace {
 
-constexpr char kMagic[8] = {'A', 'P', 'R', 'P', 'L', 'A', 'Y', '1'};
-constexpr uint32_t kFormatVersion = 1;
-constexpr size_t kHeaderSize = 8 + 4 + 4 + 8;
+namespace fs = std::filesystem;
 
-class ByteWriter {
- public:
-  template <typename T>
-  void Put(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    const auto* p = reinterpret_cast<const char*>(&v);
-    bytes_.insert(bytes_.end(), p, p + sizeof(T));
-  }
-  template <typename T>
-  void PutVec(const std::vector<T>& v) {
-    Put<uint64_t>(v.size());
-    const auto* p = reinterpret_cast<const char*>(v.data());
-    bytes_.insert(bytes_.end(), p, p + v.size() * sizeof(T));
-  }
-  void PutString(const std::string& s) {
-    Put<uint64_t>(s.size());
-    bytes_.insert(bytes_.end(), s.begin(), s.end());
-  }
-  std::vector<char>& bytes() { return bytes_; }
+constexpr std::string_view kManifestMagic = "APRPLAY2";
+constexpr std::string_view kDemosMagic = "APRDEMOS";
+constexpr std::string_view kRecordMagic = "APRJRNL1";
+constexpr uint32_t kFormatVersion = 2;
 
- private:
-  std::vector<char> bytes_;
-};
+// ---------------------------------------------------------------- encoding
 
-class ByteReader {
- public:
-  ByteReader(const char* data, size_t size, const std::string& path)
-      : data_(data), size_(size), path_(path) {}
-  template <typename T>
-  T Get() {
-    T v;
-    Need(sizeof(T));
-    std::memcpy(&v, data_ + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return v;
-  }
-  template <typename T>
-  std::vector<T> GetVec() {
-    const uint64_t n = Get<uint64_t>();
-    if (n > (size_ - pos_) / sizeof(T)) Fail("array length beyond the payload");
-    std::vector<T> v(n);
-    std::memcpy(v.data(), data_ + pos_, n * sizeof(T));
-    pos_ += n * sizeof(T);
-    return v;
-  }
-  std::string GetString() {
-    const uint64_t n = Get<uint64_t>();
-    Need(n);
-    std::string s(data_ + pos_, n);
-    pos_ += n;
-    return s;
-  }
-  bool done() const { return pos_ == size_; }
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw Error(ErrorCode::kCorrupt, path_ + ": replay checkpoint: " + what);
-  }
-
- private:
-  void Need(uint64_t n) const {
-    if (n > size_ - pos_) Fail("payload ends early");
-  }
-  const char* data_;
-  size_t size_;
-  size_t pos_ = 0;
-  const std::string& path_;
-};
-
-void PutTable(ByteWriter& w, const TableState& t) {
+void PutHead(PayloadWriter& w, const TableState& t) {
   const TableOptions& o = t.options;
-  w.PutString(o.name);
-  w.PutString(o.selector);
+  w.PutBytes(o.name);
+  w.PutBytes(o.selector);
   w.Put<uint32_t>(o.obs_dim);
   w.Put<uint32_t>(o.act_dim);
   w.Put<uint64_t>(o.capacity);
@@ -99,43 +33,32 @@ void PutTable(ByteWriter& w, const TableState& t) {
   w.Put<uint64_t>(s.demo_count);
   w.Put<uint64_t>(s.oldest_key);
   w.Put<uint64_t>(s.next_key);
-  w.PutVec(s.observations);
-  w.PutVec(s.actions);
-  w.PutVec(s.rewards);
-  w.PutVec(s.dense_rewards);
-  w.PutVec(s.log_probs);
-  w.PutVec(s.flags);
-  w.PutVec(s.policy_versions);
-  w.PutVec(s.boundary_owner);
-  w.PutVec(s.boundary_successor);
-  w.PutVec(s.boundary_next_obs);
   w.Put<uint64_t>(s.streams.size());
   for (const auto& st : s.streams) {
-    w.PutString(st.id);
+    w.PutBytes(st.id);
     w.Put<uint64_t>(st.episode_id);
     w.Put<uint64_t>(st.last_key);
   }
-  w.PutVec(t.weights);
   w.Put<double>(t.max_priority);
   w.Put<uint64_t>(t.limiter_inserts);
   w.Put<uint64_t>(t.limiter_samples);
   w.Put<uint64_t>(t.limiter_deletes);
   const TableStats& st = t.stats;
   for (uint64_t v : {st.total_inserts, st.chunks_inserted, st.chunks_linked, st.evicted,
-                     st.stale_dropped, st.total_samples, st.batches, st.not_ready,
-                     st.bad_requests, st.rate_limiter_waits, st.priority_updates,
-                     st.evicted_key_updates, st.invalid_priority_updates}) {
+                     st.stale_dropped, st.total_samples, st.batches, st.not_ready, st.bad_requests,
+                     st.rate_limiter_waits, st.priority_updates, st.evicted_key_updates,
+                     st.invalid_priority_updates, st.rejected_steps, st.lost_to_restarts}) {
     w.Put<uint64_t>(v);
   }
   w.Put<uint32_t>(kNumRejectReasons);
   for (uint64_t r : st.rejects) w.Put<uint64_t>(r);
 }
 
-TableState GetTable(ByteReader& r) {
+TableState GetHead(PayloadReader& r) {
   TableState t;
   TableOptions& o = t.options;
-  o.name = r.GetString();
-  o.selector = r.GetString();
+  o.name = r.GetBytes();
+  o.selector = r.GetBytes();
   o.obs_dim = r.Get<uint32_t>();
   o.act_dim = r.Get<uint32_t>();
   o.capacity = r.Get<uint64_t>();
@@ -150,35 +73,25 @@ TableState GetTable(ByteReader& r) {
   s.layout.demo_capacity = s.demo_count;
   s.oldest_key = r.Get<uint64_t>();
   s.next_key = r.Get<uint64_t>();
-  s.observations = r.GetVec<float>();
-  s.actions = r.GetVec<float>();
-  s.rewards = r.GetVec<float>();
-  s.dense_rewards = r.GetVec<float>();
-  s.log_probs = r.GetVec<float>();
-  s.flags = r.GetVec<uint8_t>();
-  s.policy_versions = r.GetVec<uint32_t>();
-  s.boundary_owner = r.GetVec<uint64_t>();
-  s.boundary_successor = r.GetVec<uint64_t>();
-  s.boundary_next_obs = r.GetVec<float>();
   const uint64_t streams = r.Get<uint64_t>();
   for (uint64_t i = 0; i < streams; ++i) {
     StorageSnapshot::Stream st;
-    st.id = r.GetString();
+    st.id = r.GetBytes();
     st.episode_id = r.Get<uint64_t>();
     st.last_key = r.Get<uint64_t>();
     s.streams.push_back(std::move(st));
   }
-  t.weights = r.GetVec<float>();
   t.max_priority = r.Get<double>();
   t.limiter_inserts = r.Get<uint64_t>();
   t.limiter_samples = r.Get<uint64_t>();
   t.limiter_deletes = r.Get<uint64_t>();
   TableStats& st = t.stats;
   st.name = o.name;
-  for (uint64_t* v : {&st.total_inserts, &st.chunks_inserted, &st.chunks_linked, &st.evicted,
-                      &st.stale_dropped, &st.total_samples, &st.batches, &st.not_ready,
-                      &st.bad_requests, &st.rate_limiter_waits, &st.priority_updates,
-                      &st.evicted_key_updates, &st.invalid_priority_updates}) {
+  for (uint64_t* v :
+       {&st.total_inserts, &st.chunks_inserted, &st.chunks_linked, &st.evicted, &st.stale_dropped,
+        &st.total_samples, &st.batches, &st.not_ready, &st.bad_requests, &st.rate_limiter_waits,
+        &st.priority_updates, &st.evicted_key_updates, &st.invalid_priority_updates,
+        &st.rejected_steps, &st.lost_to_restarts}) {
     *v = r.Get<uint64_t>();
   }
   const uint32_t reasons = r.Get<uint32_t>();
@@ -189,61 +102,384 @@ TableState GetTable(ByteReader& r) {
   return t;
 }
 
+// The row columns and boundary records of a snapshot (not its counters or streams).
+void PutRows(PayloadWriter& w, const StorageSnapshot& s) {
+  w.PutVector(s.observations);
+  w.PutVector(s.actions);
+  w.PutVector(s.rewards);
+  w.PutVector(s.dense_rewards);
+  w.PutVector(s.log_probs);
+  w.PutVector(s.flags);
+  w.PutVector(s.policy_versions);
+  w.PutVector(s.boundary_owner);
+  w.PutVector(s.boundary_successor);
+  w.PutVector(s.boundary_next_obs);
+}
 
+void GetRows(PayloadReader& r, StorageSnapshot& s) {
+  r.GetVector(s.observations);
+  r.GetVector(s.actions);
+  r.GetVector(s.rewards);
+  r.GetVector(s.dense_rewards);
+  r.GetVector(s.log_probs);
+  r.GetVector(s.flags);
+  r.GetVector(s.policy_versions);
+  r.GetVector(s.boundary_owner);
+  r.GetVector(s.boundary_successor);
+  r.GetVector(s.boundary_next_obs);
+}
+
+// Number of rows in a rows-only snapshot; Error(kCorrupt) naming `source` when its columns
+// disagree with each other or with the dims.
+size_t RowCount(const StorageSnapshot& s, uint32_t od, uint32_t ad, bool log_probs,
+                const std::string& source) {
+  const size_t n = s.rewards.size();
+  const size_t nb = s.boundary_owner.size();
+  if (s.observations.size() != n * od || s.actions.size() != n * ad ||
+      s.dense_rewards.size() != n || s.flags.size() != n || s.policy_versions.size() != n ||
+      (log_probs ? s.log_probs.size() != n : !s.log_probs.empty()) ||
+      s.boundary_successor.size() != nb || s.boundary_next_obs.size() != nb * od) {
+    throw Error(ErrorCode::kCorrupt, source + ": replay checkpoint: column sizes disagree");
+  }
+  return n;
+}
+
+std::string EncodeRecord(const TableChanges& c) {
+  PayloadWriter w;
+  w.Put<uint64_t>(c.first_key);
+  PutRows(w, c.head.storage);
+  w.PutVector(c.head.weights);
+  w.PutVector(c.updated_keys);
+  w.PutVector(c.updated_weights);
+  w.PutVector(c.link_owners);
+  w.PutVector(c.link_successors);
+  return w.str();
+}
+
+// Splits a whole table state into the changes of a full checkpoint.
+TableChanges FullChangesOf(const TableState& t) {
+  TableChanges c;
+  c.full = true;
+  const StorageSnapshot& s = t.storage;
+  const uint32_t od = t.options.obs_dim, ad = t.options.act_dim;
+  const size_t demos = static_cast<size_t>(s.demo_count);
+  c.head.options = t.options;
+  c.head.max_priority = t.max_priority;
+  c.head.limiter_inserts = t.limiter_inserts;
+  c.head.limiter_samples = t.limiter_samples;
+  c.head.limiter_deletes = t.limiter_deletes;
+  c.head.stats = t.stats;
+  c.first_key = s.oldest_key;
+  StorageSnapshot& rows = c.head.storage;
+  StorageSnapshot& demo = c.demos;
+  for (StorageSnapshot* x : {&rows, &demo}) {
+    x->layout = s.layout;
+    x->demo_count = s.demo_count;
+    x->oldest_key = s.oldest_key;
+    x->next_key = s.next_key;
+    x->streams = s.streams;
+  }
+  auto split = [&](const auto& all, auto& head_part, auto& tail_part, size_t width) {
+    head_part.assign(all.begin(),
+                     all.begin() + static_cast<long>(std::min(all.size(), demos * width)));
+    tail_part.assign(all.begin() + static_cast<long>(head_part.size()), all.end());
+  };
+  split(s.observations, demo.observations, rows.observations, od);
+  split(s.actions, demo.actions, rows.actions, ad);
+  split(s.rewards, demo.rewards, rows.rewards, 1);
+  split(s.dense_rewards, demo.dense_rewards, rows.dense_rewards, 1);
+  split(s.log_probs, demo.log_probs, rows.log_probs, 1);
+  split(s.flags, demo.flags, rows.flags, 1);
+  split(s.policy_versions, demo.policy_versions, rows.policy_versions, 1);
+  split(t.weights, c.demo_weights, c.head.weights, 1);
+  for (size_t i = 0; i < s.boundary_owner.size(); ++i) {
+    StorageSnapshot& to = s.boundary_owner[i] < s.demo_count ? demo : rows;
+    to.boundary_owner.push_back(s.boundary_owner[i]);
+    to.boundary_successor.push_back(s.boundary_successor[i]);
+    to.boundary_next_obs.insert(to.boundary_next_obs.end(),
+                                s.boundary_next_obs.begin() + static_cast<long>(i * od),
+                                s.boundary_next_obs.begin() + static_cast<long>((i + 1) * od));
+  }
+  return c;
+}
+
+// Generation numbers already used by files in dir ("table<i>.g<N>.…").
+uint64_t LargestGeneration(const std::string& dir) {
+  uint64_t largest = 0;
+  std::error_code ec;
+  static const std::regex kName(R"(table\d+\.g(\d+)\..*)");
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, kName))
+      largest = std::max<uint64_t>(largest, std::stoull(m[1].str()));
+  }
+  return largest;
+}
 
 }  // namespace
 
-uint64_t Fnv1a64Update(uint64_t hash, const void* data, size_t size) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (size_t i = 0; i < size; ++i) {
-    hash ^= p[i];
-    hash *= 1099511628211ULL;
+// ---------------------------------------------------------------- writing
+
+CheckpointStore::CheckpointStore(std::string path)
+    : path_(std::move(path)), journal_dir_(path_ + ".journal") {}
+
+CheckpointStore::WriteStats CheckpointStore::Write(const std::vector<Table*>& tables, bool full) {
+  full = full || need_full_;
+  std::vector<TableChanges> changes;
+  for (Table* t : tables) changes.push_back(t->Changes(full));
+  const bool any_full =
+      std::any_of(changes.begin(), changes.end(), [](const auto& c) { return c.full; });
+  if (any_full && !full) {
+    // A table that was never tracked (just restored) forces a new generation for all of them.
+    changes.clear();
+    for (Table* t : tables) changes.push_back(t->Changes(true));
   }
-  return hash;
+  return WriteChanges(changes);
+}
+
+CheckpointStore::WriteStats CheckpointStore::WriteChanges(
+    const std::vector<TableChanges>& changes) {
+  WriteStats stats;
+  std::vector<std::string> names;
+  for (const auto& c : changes) names.push_back(c.head.options.name);
+  const bool full = !changes.empty() && changes.front().full;
+  for (const auto& c : changes) {
+    if (c.full != full)
+      throw Error(ErrorCode::kInvalidArgument, "replay checkpoint: mixed full and partial changes");
+  }
+  if (!full && (need_full_ || names != names_)) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "replay checkpoint: partial changes need a full checkpoint first");
+  }
+  stats.full = full;
+  try {
+    std::error_code ec;
+    fs::create_directories(journal_dir_, ec);
+    if (ec) throw Error(ErrorCode::kIo, journal_dir_ + ": cannot create: " + ec.message());
+    if (full) {
+      generation_ = std::max(generation_, LargestGeneration(journal_dir_)) + 1;
+      files_.assign(changes.size(), {});
+    }
+    const std::string gen = ".g" + std::to_string(generation_);
+    for (size_t i = 0; i < changes.size(); ++i) {
+      const TableChanges& c = changes[i];
+      TableFiles& f = files_[i];
+      const std::string stem = "table" + std::to_string(i) + gen;
+      if (full) {
+        PayloadWriter demos;
+        PutRows(demos, c.demos);
+        f.demos_file = stem + ".demos";
+        WriteChecksummedFile(journal_dir_ + "/" + f.demos_file, kDemosMagic, kFormatVersion,
+                             demos.str());
+        stats.bytes_written += demos.str().size();
+        stats.rows_written += c.demos.rewards.size();
+      }
+      const size_t rows = c.head.storage.rewards.size();
+      const bool changed = full || rows > 0 || !c.updated_keys.empty() || !c.link_owners.empty();
+      if (changed) {
+        const uint64_t rotate_at = std::max<uint64_t>(1, c.head.options.capacity / 4);
+        if (f.logs.empty() || f.logs.back().end_key - f.logs.back().first_key >= rotate_at) {
+          Log log;
+          log.file = stem + "." + std::to_string(f.next_log++) + ".log";
+          log.first_key = c.first_key;
+          log.end_key = c.first_key;
+          fs::remove(journal_dir_ + "/" + log.file, ec);  // a leftover of a crashed attempt
+          f.logs.push_back(log);
+        }
+        Log& log = f.logs.back();
+        const std::string record = EncodeRecord(c);
+        log.bytes = AppendChecksummedRecord(journal_dir_ + "/" + log.file, kRecordMagic,
+                                            kFormatVersion, record);
+        log.end_key = c.head.storage.next_key;
+        stats.bytes_written += record.size();
+        stats.rows_written += rows;
+      }
+      // Logs whose rows are all evicted hold nothing a restore needs (their weight updates and
+      // links concern older rows still, all evicted too).
+      const uint64_t oldest = c.head.storage.oldest_key;
+      std::erase_if(f.logs, [&](const Log& l) { return l.end_key <= oldest; });
+    }
+
+    PayloadWriter m;
+    m.Put<uint64_t>(generation_);
+    m.Put<uint32_t>(static_cast<uint32_t>(changes.size()));
+    for (size_t i = 0; i < changes.size(); ++i) {
+      const TableChanges& c = changes[i];
+      PutHead(m, c.head);
+      m.PutVector(c.demo_weights);
+      m.PutBytes(files_[i].demos_file);
+      m.Put<uint32_t>(static_cast<uint32_t>(files_[i].logs.size()));
+      for (const Log& l : files_[i].logs) {
+        m.PutBytes(l.file);
+        m.Put<uint64_t>(l.bytes);
+        m.Put<uint64_t>(l.first_key);
+        m.Put<uint64_t>(l.end_key);
+      }
+    }
+    WriteChecksummedFile(path_, kManifestMagic, kFormatVersion, m.str());
+    stats.bytes_written += m.str().size();
+
+    // The manifest no longer references anything else in the journal directory.
+    std::set<std::string> live;
+    for (const TableFiles& f : files_) {
+      live.insert(f.demos_file);
+      for (const Log& l : f.logs) live.insert(l.file);
+    }
+    for (const auto& e : fs::directory_iterator(journal_dir_, ec)) {
+      if (!live.count(e.path().filename().string())) fs::remove(e.path(), ec);
+    }
+    for (const TableFiles& f : files_) stats.journal_files += f.logs.size();
+  } catch (...) {
+    need_full_ = true;  // what this write took from the tables is gone: start over next time
+    throw;
+  }
+  need_full_ = false;
+  names_ = std::move(names);
+  return stats;
 }
 
 void WriteCheckpoint(const std::string& path, const std::vector<TableState>& tables) {
-  ByteWriter payload;
-  for (const TableState& t : tables) PutTable(payload, t);
-  const std::vector<char>& body = payload.bytes();
-  ByteWriter head;
-  for (char c : kMagic) head.Put<char>(c);
-  head.Put<uint32_t>(kFormatVersion);
-  head.Put<uint32_t>(static_cast<uint32_t>(tables.size()));
-  head.Put<uint64_t>(body.size());
-  const uint64_t checksum = Fnv1a64Update(kFnvOffset, body.data(), body.size());
-
-  WriteFileAtomically(path, {std::string_view(head.bytes().data(), head.bytes().size()),
-                             std::string_view(body.data(), body.size()),
-                             std::string_view(reinterpret_cast<const char*>(&checksum), sizeof checksum)});
+  std::vector<TableChanges> changes;
+  for (const TableState& t : tables) changes.push_back(FullChangesOf(t));
+  CheckpointStore(path).WriteChanges(changes);
 }
 
+// ---------------------------------------------------------------- reading
+
 std::vector<TableState> ReadCheckpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCode::kIo, path + ": cannot open replay checkpoint");
-  std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto corrupt = [&](const std::string& what) {
-    throw Error(ErrorCode::kCorrupt, path + ": replay checkpoint: " + what);
+  const std::string manifest = ReadChecksummedFile(path, kManifestMagic, kFormatVersion);
+  const std::string dir = path + ".journal/";
+  PayloadReader r(manifest, path);
+  auto corrupt = [](const std::string& file, const std::string& what) {
+    return Error(ErrorCode::kCorrupt, file + ": replay checkpoint: " + what);
   };
-  if (file.size() < kHeaderSize + 8) corrupt("truncated (" + std::to_string(file.size()) + " bytes)");
-  if (std::memcmp(file.data(), kMagic, 8) != 0) corrupt("bad magic: not a replay checkpoint");
-  ByteReader header(file.data() + 8, kHeaderSize - 8, path);
-  const uint32_t version = header.Get<uint32_t>();
-  const uint32_t count = header.Get<uint32_t>();
-  const uint64_t payload = header.Get<uint64_t>();
-  if (version != kFormatVersion) corrupt("unknown format version " + std::to_string(version));
-  if (payload != file.size() - kHeaderSize - 8) {
-    corrupt("truncated or padded: header says " + std::to_string(payload) +
-            " payload bytes, file has " + std::to_string(file.size() - kHeaderSize - 8));
-  }
-  const char* body = file.data() + kHeaderSize;
-  uint64_t stored = 0;
-  std::memcpy(&stored, body + payload, sizeof(stored));
-  if (Fnv1a64Update(kFnvOffset, body, payload) != stored) corrupt("checksum mismatch");
-  ByteReader r(body, payload, path);
+  r.Get<uint64_t>();  // generation
+  const uint32_t count = r.Get<uint32_t>();
   std::vector<TableState> tables;
-  for (uint32_t i = 0; i < count; ++i) tables.push_back(GetTable(r));
-  if (!r.done()) r.Fail("trailing bytes after the last table");
+  for (uint32_t ti = 0; ti < count; ++ti) {
+    TableState t = GetHead(r);
+    std::vector<float> demo_weights;
+    r.GetVector(demo_weights);
+    const std::string demos_file = dir + r.GetBytes();
+    struct LogRef {
+      std::string file;
+      uint64_t bytes, first_key, end_key;
+    };
+    std::vector<LogRef> logs(r.Get<uint32_t>());
+    for (LogRef& l : logs) {
+      l.file = dir + r.GetBytes();
+      l.bytes = r.Get<uint64_t>();
+      l.first_key = r.Get<uint64_t>();
+      l.end_key = r.Get<uint64_t>();
+    }
+    const uint32_t od = t.options.obs_dim, ad = t.options.act_dim;
+    const bool logp = t.options.store_log_probs;
+    StorageSnapshot& s = t.storage;
+    if (s.oldest_key < s.demo_count || s.next_key < s.oldest_key) throw corrupt(path, "key range");
+
+    // Demo rows, then the agent rows [oldest, next) assembled from the logs in order.
+    {
+      const std::string payload = ReadChecksummedFile(demos_file, kDemosMagic, kFormatVersion);
+      PayloadReader dr(payload, demos_file);
+      GetRows(dr, s);
+      if (!dr.done()) throw corrupt(demos_file, "trailing bytes");
+      if (RowCount(s, od, ad, logp, demos_file) != s.demo_count)
+        throw corrupt(demos_file, "demo row count differs from the manifest");
+      if (demo_weights.size() != s.demo_count)
+        throw corrupt(path, "one weight per demo row expected");
+    }
+    const size_t demos = static_cast<size_t>(s.demo_count);
+    const size_t agents = static_cast<size_t>(s.next_key - s.oldest_key);
+    const size_t n = demos + agents;
+    s.observations.resize(n * od);
+    s.actions.resize(n * ad);
+    s.rewards.resize(n);
+    s.dense_rewards.resize(n);
+    if (logp) s.log_probs.resize(n);
+    s.flags.resize(n);
+    s.policy_versions.resize(n);
+    t.weights = demo_weights;
+    t.weights.resize(n);
+    const size_t demo_boundaries = s.boundary_owner.size();
+    uint64_t covered = s.oldest_key;  // agent rows [oldest, covered) are assembled
+    for (const LogRef& l : logs) {
+      for (const std::string& payload :
+           ReadChecksummedRecords(l.file, kRecordMagic, kFormatVersion, l.bytes)) {
+        PayloadReader rr(payload, l.file);
+        StorageSnapshot rows;
+        std::vector<float> weights, updated_weights;
+        std::vector<uint64_t> updated_keys, link_owners, link_successors;
+        const uint64_t first = rr.Get<uint64_t>();
+        GetRows(rr, rows);
+        rr.GetVector(weights);
+        rr.GetVector(updated_keys);
+        rr.GetVector(updated_weights);
+        rr.GetVector(link_owners);
+        rr.GetVector(link_successors);
+        if (!rr.done()) throw corrupt(l.file, "trailing bytes in a record");
+        const size_t m = RowCount(rows, od, ad, logp, l.file);
+        if (weights.size() != m || updated_keys.size() != updated_weights.size() ||
+            link_owners.size() != link_successors.size()) {
+          throw corrupt(l.file, "record sizes disagree");
+        }
+        // Rows between the last record and this one may only be missing if they were evicted.
+        if (first > covered || first + m > s.next_key ||
+            (covered > s.oldest_key && first != covered)) {
+          throw corrupt(l.file, "record rows [" + std::to_string(first) + ", " +
+                                    std::to_string(first + m) +
+                                    ") do not continue the rows before them (" +
+                                    std::to_string(covered) + ")");
+        }
+        for (size_t j = 0; j < m; ++j) {
+          const uint64_t key = first + j;
+          if (key < s.oldest_key) continue;
+          const size_t row = demos + static_cast<size_t>(key - s.oldest_key);
+          std::copy_n(&rows.observations[j * od], od, &s.observations[row * od]);
+          std::copy_n(&rows.actions[j * ad], ad, &s.actions[row * ad]);
+          s.rewards[row] = rows.rewards[j];
+          s.dense_rewards[row] = rows.dense_rewards[j];
+          if (logp) s.log_probs[row] = rows.log_probs[j];
+          s.flags[row] = rows.flags[j];
+          s.policy_versions[row] = rows.policy_versions[j];
+          t.weights[row] = weights[j];
+        }
+        for (size_t j = 0; j < rows.boundary_owner.size(); ++j) {
+          const uint64_t owner = rows.boundary_owner[j];
+          if (owner < first || owner >= first + m)
+            throw corrupt(l.file, "boundary record outside its rows");
+          if (owner < s.oldest_key) continue;
+          s.boundary_owner.push_back(owner);
+          s.boundary_successor.push_back(rows.boundary_successor[j]);
+          s.boundary_next_obs.insert(
+              s.boundary_next_obs.end(), rows.boundary_next_obs.begin() + static_cast<long>(j * od),
+              rows.boundary_next_obs.begin() + static_cast<long>((j + 1) * od));
+        }
+        for (size_t j = 0; j < updated_keys.size(); ++j) {
+          const uint64_t key = updated_keys[j];
+          if (key >= first) throw corrupt(l.file, "weight update for a row not yet written");
+          if (key >= s.oldest_key)
+            t.weights[demos + static_cast<size_t>(key - s.oldest_key)] = updated_weights[j];
+        }
+        for (size_t j = 0; j < link_owners.size(); ++j) {
+          if (link_owners[j] < s.oldest_key) continue;
+          const auto begin = s.boundary_owner.begin() + static_cast<long>(demo_boundaries);
+          const auto it = std::lower_bound(begin, s.boundary_owner.end(), link_owners[j]);
+          if (it == s.boundary_owner.end() || *it != link_owners[j])
+            throw corrupt(l.file, "chunk link from a step that is no boundary");
+          s.boundary_successor[static_cast<size_t>(it - s.boundary_owner.begin())] =
+              link_successors[j];
+        }
+        covered = std::max(covered, first + m);
+      }
+    }
+    if (covered != s.next_key) {
+      throw corrupt(path, "journal holds agent rows up to " + std::to_string(covered) +
+                              ", the manifest says " + std::to_string(s.next_key));
+    }
+    tables.push_back(std::move(t));
+  }
+  if (!r.done()) throw corrupt(path, "trailing bytes after the last table");
   return tables;
 }
 

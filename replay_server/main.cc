@@ -1,16 +1,16 @@
 // apprentice-replay-server: prioritized replay seeded with demonstrations, served over DDS.
-//   apprentice-replay-server --config configs/x.yaml [--resume] [--set replay.tables.prioritized.capacity=200000]
+//   apprentice-replay-server --config configs/x.yaml [--resume] [--set
+//   replay.tables.prioritized.capacity=200000]
 // Checkpoints: every replay.checkpoint.every_s seconds, on SIGTERM/SIGINT, and on the
 // "checkpoint" control command; --resume restores replay.checkpoint.path at start.
 // Exit codes: 0 ok, 1 runtime failure, 2 usage or config error (bad demonstrations included).
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>
 #include <thread>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "core/common/error.h"
 #include "core/common/signals.h"
@@ -29,19 +29,21 @@ int main(int argc, char** argv) {
   bool resume = false;
   app.add_flag("--resume", resume, "restore replay.checkpoint.path before serving");
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
-  const runtime::ConfigReaders readers{{"replay"}, [](const Config& c) { replay::ReplayServiceConfigFrom(c); }};
+  const runtime::ConfigReaders readers{{"replay"},
+                                       [](const Config& c) { replay::ReplayServiceConfigFrom(c); }};
   return runtime::RunGuarded("replay", common, [&] {
     if (auto code = runtime::AnswerConfigQuery(common, readers)) return *code;
     const Config config = runtime::LoadConfig(common);
     runtime::CheckProcessConfig(config, readers);
     replay::ReplayServiceConfig service_config = replay::ReplayServiceConfigFrom(config);
-    dds::Node node({runtime::DomainId(config), runtime::RunName(config),
-                    runtime::SenderId(common, "replay")});
+    service_config.resumed = resume;
+    dds::Node node(
+        {runtime::DomainId(config), runtime::RunName(config), runtime::SenderId(common, "replay")});
     replay::ReplayService service(node, service_config);
     if (resume) {
       if (service_config.checkpoint_path.empty()) {
-        throw Error(ErrorCode::kConfig, config.source() +
-                                            ": field 'replay.checkpoint.path': required by --resume");
+        throw Error(ErrorCode::kConfig,
+                    config.source() + ": field 'replay.checkpoint.path': required by --resume");
       }
       runtime::ResumeFrom(service_config.checkpoint_path, "replay server", common.allow_fresh,
                           [&] { service.RestoreFrom(service_config.checkpoint_path); });
@@ -65,7 +67,13 @@ int main(int argc, char** argv) {
         checkpoint = true;
       }
       if (checkpoint) {
-        service.WriteCheckpointNow();
+        try {
+          service.WriteCheckpointNow();
+        } catch (const Error& e) {
+          // Serving goes on; the next checkpoint is a full one. Only the last one, at exit, fails
+          // the process.
+          spdlog::error("checkpoint failed: {}", e.what());
+        }
         last_checkpoint = std::chrono::steady_clock::now();
       }
     }

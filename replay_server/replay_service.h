@@ -21,8 +21,10 @@
 #include <vector>
 
 #include "core/common/config.h"
+#include "core/common/persistent_counters.h"
 #include "core/dds/node.h"
 #include "core/dds/validation.h"
+#include "replay_server/checkpoint.h"
 #include "replay_server/queue_table.h"
 #include "replay_server/table.h"
 
@@ -31,14 +33,17 @@ namespace apprentice::replay {
 struct ReplayServiceConfig {
   uint32_t obs_dim = 0;
   uint32_t act_dim = 0;
-  std::string task;                        // for messages only
-  std::string demos_path;                  // "" = no demonstrations
-  std::vector<TableOptions> tables;        // "prioritized" and/or "uniform"
+  std::string task;                  // for messages only
+  std::string demos_path;            // "" = no demonstrations
+  std::vector<TableOptions> tables;  // "prioritized" and/or "uniform"
   bool queue_enabled = false;
   QueueOptions queue;
   std::chrono::milliseconds max_request_wait{1000};
-  std::string checkpoint_path;             // "" = no checkpoints
-  double checkpoint_every_s = 300.0;       // ≤ 0: only on signal/command
+  std::string checkpoint_path;       // "" = no checkpoints
+  double checkpoint_every_s = 30.0;  // ≤ 0: only on signal/command
+  // Set by --resume: steps the previous server process inserted after its last checkpoint (as
+  // its insert tally, "<checkpoint_path>.tally", shows) are counted as lost at Start().
+  bool resumed = false;
   // Trajectory chunks the DDS reader may hold while the rate limiter holds inserts back. Small,
   // so that backpressure reaches the actors at once and the updates-per-env-step ratio holds
   // (with DDS's default 512 an actor ran ~700 chunks ahead of the learner).
@@ -60,7 +65,9 @@ class ReplayService {
   // Closes the tables (waiters get SHUTTING_DOWN), stops and joins the threads. Idempotent.
   void Stop();
 
-  // Writes every table's state to config.checkpoint_path (atomic). Returns the bytes written.
+  // Writes a checkpoint to config.checkpoint_path: what changed since the last one (the first of
+  // this process: everything; replay_server/checkpoint.h). Error(kIo) when it cannot be written;
+  // the next one is then full.
   void WriteCheckpointNow();
   // Replaces the tables' contents from the checkpoint file (before Start()).
   void RestoreFrom(const std::string& path);
@@ -80,6 +87,10 @@ class ReplayService {
   ReplayServiceConfig config_;
   std::vector<std::unique_ptr<Table>> tables_;
   std::unique_ptr<QueueTable> queue_;
+  std::unique_ptr<CheckpointStore> checkpoints_;
+  // With checkpoints: each table's total inserts, in "<checkpoint_path>.tally" (outlives the
+  // process).
+  std::unique_ptr<PersistentCounters> tally_;
   dds::RejectCounters dds_rejects_;
   std::atomic<bool> running_{false};
   std::atomic<uint64_t> replies_sent_{0};

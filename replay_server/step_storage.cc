@@ -56,12 +56,20 @@ void StepStorage::BoundaryStore::PopOwnersBelow(uint64_t key) {
   }
 }
 
-long StepStorage::BoundaryStore::Find(uint64_t owner) const {
+size_t StepStorage::BoundaryStore::LowerBound(uint64_t owner) const {
   size_t lo = 0, hi = size_;
   while (lo < hi) {
     const size_t mid = (lo + hi) / 2;
-    if (owner_[Pos(mid)] < owner) lo = mid + 1; else hi = mid;
+    if (owner_[Pos(mid)] < owner)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
+  return lo;
+}
+
+long StepStorage::BoundaryStore::Find(uint64_t owner) const {
+  const size_t lo = LowerBound(owner);
   return (lo < size_ && owner_[Pos(lo)] == owner) ? static_cast<long>(lo) : -1;
 }
 
@@ -144,9 +152,9 @@ void StepStorage::LoadDemos(const demos::DemoDataset& data) {
                     std::to_string(layout_.obs_dim) + " act " + std::to_string(layout_.act_dim));
   }
   if (data.size() > layout_.demo_capacity) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "replay storage: " + std::to_string(data.size()) + " demo rows exceed demo capacity " +
-                    std::to_string(layout_.demo_capacity));
+    throw Error(ErrorCode::kInvalidArgument, "replay storage: " + std::to_string(data.size()) +
+                                                 " demo rows exceed demo capacity " +
+                                                 std::to_string(layout_.demo_capacity));
   }
   demo_count_ = data.size();  // keys of demo rows are their row numbers
   oldest_key_ = next_key_ = demo_count_;
@@ -156,7 +164,8 @@ void StepStorage::LoadDemos(const demos::DemoDataset& data) {
       uint8_t f = step_flags::kDemo;
       if (row == e.begin) f |= step_flags::kFirst;
       if (row + 1 == e.end) {
-        f |= step_flags::kBoundary | (e.terminated ? step_flags::kTerminated : step_flags::kTruncated);
+        f |= step_flags::kBoundary |
+             (e.terminated ? step_flags::kTerminated : step_flags::kTruncated);
         demo_boundaries_.Push(row, data.next_observation(row));
       }
       WriteStep(row, data.observation(row), data.action(row), data.rewards[row],
@@ -205,6 +214,7 @@ AppendResult StepStorage::Append(const ChunkView& c) {
                                   c.observations.data(), od * sizeof(float)) == 0) {
         boundaries_.set_successor(static_cast<size_t>(rec), result.first_key);
         result.linked = true;
+        result.linked_owner = it->second.last_key;
       }
     }
   }
@@ -287,13 +297,15 @@ size_t StepStorage::ReadSequence(uint64_t key, size_t n, const SequenceOut& out,
   return len;
 }
 
-StorageSnapshot StepStorage::Snapshot() const {
+StorageSnapshot StepStorage::SnapshotFrom(uint64_t from_key, bool with_demos) const {
   StorageSnapshot s;
   s.layout = layout_;
   s.demo_count = demo_count_;
   s.oldest_key = oldest_key_;
   s.next_key = next_key_;
-  const size_t n = size();
+  const uint64_t first = std::max(from_key, oldest_key_);
+  const size_t n = static_cast<size_t>((with_demos ? demo_count_ : 0) +
+                                       (next_key_ - std::min(first, next_key_)));
   const uint32_t od = layout_.obs_dim, ad = layout_.act_dim;
   s.observations.resize(n * od);
   s.actions.resize(n * ad);
@@ -314,10 +326,13 @@ StorageSnapshot StepStorage::Snapshot() const {
     s.policy_versions[row] = versions_[slot];
     ++row;
   };
-  for (uint64_t k = 0; k < demo_count_; ++k) copy(k);
-  for (uint64_t k = oldest_key_; k < next_key_; ++k) copy(k);
+  if (with_demos) {
+    for (uint64_t k = 0; k < demo_count_; ++k) copy(k);
+  }
+  for (uint64_t k = first; k < next_key_; ++k) copy(k);
   for (const BoundaryStore* b : {&demo_boundaries_, &boundaries_}) {
-    for (size_t i = 0; i < b->size(); ++i) {
+    if (b == &demo_boundaries_ && !with_demos) continue;
+    for (size_t i = b == &boundaries_ ? b->LowerBound(first) : 0; i < b->size(); ++i) {
       s.boundary_owner.push_back(b->owner(i));
       s.boundary_successor.push_back(b->successor(i));
       s.boundary_next_obs.insert(s.boundary_next_obs.end(), b->next_obs(i), b->next_obs(i) + od);
@@ -339,10 +354,9 @@ void StepStorage::Restore(const StorageSnapshot& s) {
   const uint64_t agents = s.next_key - s.oldest_key;
   if (s.demo_count > layout_.demo_capacity) Corrupt("more demos than the table's demo capacity");
   if (agents > layout_.capacity) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "replay checkpoint holds " + std::to_string(agents) +
-                    " agent steps, more than the table's capacity " +
-                    std::to_string(layout_.capacity));
+    throw Error(ErrorCode::kInvalidArgument, "replay checkpoint holds " + std::to_string(agents) +
+                                                 " agent steps, more than the table's capacity " +
+                                                 std::to_string(layout_.capacity));
   }
   const size_t n = static_cast<size_t>(s.demo_count + agents);
   if (s.observations.size() != n * od || s.actions.size() != n * ad || s.rewards.size() != n ||
@@ -361,10 +375,10 @@ void StepStorage::Restore(const StorageSnapshot& s) {
   size_t row = 0;
   auto put = [&](uint64_t key) {
     WriteStep(key, &s.observations[row * od], &s.actions[row * ad], s.rewards[row],
-              s.dense_rewards[row], s.log_probs.empty() ? nullptr : &s.log_probs[row],
-              s.flags[row], s.policy_versions[row]);
-    flags_[SlotOf(key)] = log_probs_ ? s.flags[row]
-                                     : static_cast<uint8_t>(s.flags[row] & ~step_flags::kHasLogProb);
+              s.dense_rewards[row], s.log_probs.empty() ? nullptr : &s.log_probs[row], s.flags[row],
+              s.policy_versions[row]);
+    flags_[SlotOf(key)] =
+        log_probs_ ? s.flags[row] : static_cast<uint8_t>(s.flags[row] & ~step_flags::kHasLogProb);
     ++row;
   };
   for (uint64_t k = 0; k < demo_count_; ++k) put(k);
@@ -373,8 +387,10 @@ void StepStorage::Restore(const StorageSnapshot& s) {
   boundaries_.Clear();
   uint64_t previous = 0;
   size_t boundary_flags = 0;
-  for (uint64_t k = 0; k < demo_count_; ++k) boundary_flags += (flags(k) & step_flags::kBoundary) != 0;
-  for (uint64_t k = oldest_key_; k < next_key_; ++k) boundary_flags += (flags(k) & step_flags::kBoundary) != 0;
+  for (uint64_t k = 0; k < demo_count_; ++k)
+    boundary_flags += (flags(k) & step_flags::kBoundary) != 0;
+  for (uint64_t k = oldest_key_; k < next_key_; ++k)
+    boundary_flags += (flags(k) & step_flags::kBoundary) != 0;
   if (boundary_flags != nb) Corrupt("boundary records do not match the boundary steps");
   for (size_t i = 0; i < nb; ++i) {
     const uint64_t owner = s.boundary_owner[i];

@@ -38,31 +38,33 @@ inline constexpr uint64_t kNoKey = ~uint64_t{0};
 struct StorageLayout {
   uint32_t obs_dim = 0;
   uint32_t act_dim = 0;
-  size_t capacity = 0;          // agent steps kept before FIFO eviction (> 0)
-  size_t demo_capacity = 0;     // demonstration rows this storage can hold (fixed)
-  bool store_log_probs = false; // keep behaviour log-probs (on-policy tables need them)
-  bool link_chunks = true;      // join consecutive chunks of a stream into one episode
+  size_t capacity = 0;           // agent steps kept before FIFO eviction (> 0)
+  size_t demo_capacity = 0;      // demonstration rows this storage can hold (fixed)
+  bool store_log_probs = false;  // keep behaviour log-probs (on-policy tables need them)
+  bool link_chunks = true;       // join consecutive chunks of a stream into one episode
 };
 
 // Destination rows of one sampled sequence of up to n transitions (n + 1 observation rows).
 // Rows past the sequence's length are left as they were (the caller zero-fills the batch).
 struct SequenceOut {
-  float* observations;       // (n + 1) × obs_dim
-  float* actions;            // n × act_dim
-  float* rewards;            // n
-  float* dense_rewards;      // n
-  float* log_probs;          // n, or nullptr
-  uint8_t* flags;            // n, wire flags only
+  float* observations;   // (n + 1) × obs_dim
+  float* actions;        // n × act_dim
+  float* rewards;        // n
+  float* dense_rewards;  // n
+  float* log_probs;      // n, or nullptr
+  uint8_t* flags;        // n, wire flags only
 };
 
 struct AppendResult {
   uint64_t first_key = kNoKey;  // keys [first_key, first_key + count)
   size_t count = 0;
-  size_t evicted = 0;           // agent steps evicted to make room
-  bool linked = false;          // continued the stream's previous chunk
+  size_t evicted = 0;              // agent steps evicted to make room
+  bool linked = false;             // continued the stream's previous chunk
+  uint64_t linked_owner = kNoKey;  // when linked: the boundary step whose successor was set
 };
 
-// A copy of the live contents in key order, for checkpoints (taken under the table lock).
+// A copy of live contents in key order, for checkpoints (taken under the table lock): everything,
+// or (incremental checkpoints) the agent rows from some key on, with or without the demo region.
 struct StorageSnapshot {
   StorageLayout layout;
   uint64_t demo_count = 0;
@@ -128,7 +130,10 @@ class StepStorage {
   // The stored next observation of a boundary step; empty span when the step is no boundary.
   std::span<const float> boundary_next_observation(uint64_t key) const;
 
-  StorageSnapshot Snapshot() const;
+  StorageSnapshot Snapshot() const { return SnapshotFrom(oldest_key_, /*with_demos=*/true); }
+  // The agent rows [max(from_key, oldest_key()), next_key()) with their boundary records, and the
+  // demo rows when with_demos. Key counters and streams are always the current ones.
+  StorageSnapshot SnapshotFrom(uint64_t from_key, bool with_demos) const;
   // Replaces the contents. The snapshot's layout must have the same dims; capacity may differ
   // from this storage's as long as the live agent steps fit. Error(kCorrupt) when the snapshot
   // is inconsistent (it came from a file).
@@ -146,6 +151,8 @@ class StepStorage {
     void PopOwnersBelow(uint64_t key);  // drops records whose owner < key
     // Index of the record of `owner`, or -1. O(log size).
     long Find(uint64_t owner) const;
+    // Index of the first record whose owner is >= `owner` (size() if none). O(log size).
+    size_t LowerBound(uint64_t owner) const;
     uint64_t owner(size_t i) const { return owner_[Pos(i)]; }
     uint64_t successor(size_t i) const { return successor_[Pos(i)]; }
     void set_successor(size_t i, uint64_t key) { successor_[Pos(i)] = key; }

@@ -60,11 +60,16 @@ const TableOptions& CheckOptions(const TableOptions& o) {
 
 const char* StatusName(Status status) {
   switch (status) {
-    case Status::kOk: return "ok";
-    case Status::kNotReady: return "not ready";
-    case Status::kBadRequest: return "bad request";
-    case Status::kClosed: return "closed";
-    case Status::kRejected: return "rejected";
+    case Status::kOk:
+      return "ok";
+    case Status::kNotReady:
+      return "not ready";
+    case Status::kBadRequest:
+      return "bad request";
+    case Status::kClosed:
+      return "closed";
+    case Status::kRejected:
+      return "rejected";
   }
   return "unknown";
 }
@@ -106,6 +111,10 @@ InsertResult Table::Insert(const ChunkView& chunk, std::chrono::milliseconds tim
     result.reason = reason;
     result.message = std::move(message);
     ++stats_.rejects[static_cast<int>(reason)];
+    // The replay service retries rate-limited chunks; evaluation chunks are no actor's steps.
+    if (reason != RejectReason::kRateLimited && !chunk.evaluation) {
+      stats_.rejected_steps += std::min<uint64_t>(chunk.num_steps, options_.max_chunk_steps);
+    }
     return result;
   };
   std::optional<ChunkRejection> bad =
@@ -116,9 +125,7 @@ InsertResult Table::Insert(const ChunkView& chunk, std::chrono::milliseconds tim
   std::unique_lock lock(mu_);
   if (bad) return reject(bad->reason, bad->message);
   const uint64_t steps = chunk.num_steps;
-  auto admitted = [&] {
-    return closed_ || limiter_.CanInsert(storage_->agent_size(), steps);
-  };
+  auto admitted = [&] { return closed_ || limiter_.CanInsert(storage_->agent_size(), steps); };
   if (!admitted()) {
     ++stats_.rate_limiter_waits;
     const auto start = Clock::now();
@@ -139,6 +146,10 @@ InsertResult Table::Insert(const ChunkView& chunk, std::chrono::milliseconds tim
   stats_.evicted += appended.evicted;
   ++stats_.chunks_inserted;
   stats_.chunks_linked += appended.linked ? 1 : 0;
+  if (tracking_ && appended.linked && appended.linked_owner < changes_from_) {
+    link_owners_.push_back(appended.linked_owner);
+    link_successors_.push_back(appended.first_key);
+  }
   lock.unlock();
   cv_.notify_all();
   result.first_key = appended.first_key;
@@ -219,8 +230,8 @@ Status Table::Sample(const SampleSpec& spec, SampleBatch* out, std::string* mess
     const uint64_t key = storage_->KeyOfSlot(slot);
     const double w = selector_->Weight(slot);
     const bool demo = storage_->IsDemoKey(key);
-    const double p = (demo && demo_draws > 0 ? share_demo * w / mass_demo : 0.0) +
-                     share_all * w / mass_all;
+    const double p =
+        (demo && demo_draws > 0 ? share_demo * w / mass_demo : 0.0) + share_all * w / mass_all;
     out->keys[i] = key;
     out->probabilities[i] = static_cast<float>(p);
     out->importance_weights[i] = static_cast<float>(std::pow(p / p_min, -beta));
@@ -231,8 +242,8 @@ Status Table::Sample(const SampleSpec& spec, SampleBatch* out, std::string* mess
     seq.actions = out->actions.data() + size_t{i} * n * ad;
     seq.rewards = out->rewards.data() + size_t{i} * n;
     seq.dense_rewards = out->dense_rewards.data() + size_t{i} * n;
-    seq.log_probs = options_.store_log_probs ? out->behaviour_log_probs.data() + size_t{i} * n
-                                             : nullptr;
+    seq.log_probs =
+        options_.store_log_probs ? out->behaviour_log_probs.data() + size_t{i} * n : nullptr;
     seq.flags = out->step_flags.data() + size_t{i} * n;
     out->lengths[i] = static_cast<uint32_t>(storage_->ReadSequence(key, n, seq));
   }
@@ -261,7 +272,12 @@ UpdateResult Table::UpdatePriorities(std::span<const uint64_t> keys,
       ++r.evicted;
       continue;
     }
-    selector_->Update(storage_->SlotOf(key), PriorityFor(key, p));
+    const size_t slot = storage_->SlotOf(key);
+    selector_->Update(slot, PriorityFor(key, p));
+    if (tracking_ && !dirty_[slot]) {
+      dirty_[slot] = 1;
+      dirty_slots_.push_back(slot);
+    }
     max_priority_ = std::max(max_priority_, p);
     ++r.applied;
   }
@@ -290,6 +306,11 @@ TableStats Table::StatsLocked() const {
   return s;
 }
 
+void Table::AddLostToRestarts(uint64_t steps) {
+  std::lock_guard lock(mu_);
+  stats_.lost_to_restarts += steps;
+}
+
 TableStats Table::Stats() const {
   std::lock_guard lock(mu_);
   return StatsLocked();
@@ -315,27 +336,78 @@ TableState Table::Checkpoint() const {
   return state;
 }
 
+TableChanges Table::Changes(bool full) {
+  TableChanges c;
+  std::lock_guard lock(mu_);
+  full = full || !tracking_;
+  c.full = full;
+  const StepStorage& st = *storage_;
+  const uint64_t first = full ? st.oldest_key() : std::max(changes_from_, st.oldest_key());
+  c.first_key = first;
+  c.head.options = options_;
+  c.head.storage = st.SnapshotFrom(first, /*with_demos=*/false);
+  c.head.weights.reserve(static_cast<size_t>(st.next_key() - first));
+  for (uint64_t k = first; k < st.next_key(); ++k) {
+    c.head.weights.push_back(static_cast<float>(selector_->Weight(st.SlotOf(k))));
+  }
+  if (full) c.demos = st.SnapshotFrom(st.next_key(), /*with_demos=*/true);
+  c.demo_weights.reserve(static_cast<size_t>(st.demo_count()));
+  for (uint64_t k = 0; k < st.demo_count(); ++k) {
+    c.demo_weights.push_back(static_cast<float>(selector_->Weight(st.SlotOf(k))));
+  }
+  if (!full) {
+    for (size_t slot : dirty_slots_) {
+      if (slot < st.demo_count()) continue;     // demo weights go out whole
+      const uint64_t key = st.KeyOfSlot(slot);  // the slot's key now (it may have been reused)
+      if (key < first && st.Contains(key)) {
+        c.updated_keys.push_back(key);
+        c.updated_weights.push_back(static_cast<float>(selector_->Weight(slot)));
+      }
+    }
+    for (size_t i = 0; i < link_owners_.size(); ++i) {
+      if (st.Contains(link_owners_[i])) {
+        c.link_owners.push_back(link_owners_[i]);
+        c.link_successors.push_back(link_successors_[i]);
+      }
+    }
+  }
+  c.head.max_priority = max_priority_;
+  c.head.limiter_inserts = limiter_.inserts();
+  c.head.limiter_samples = limiter_.samples();
+  c.head.limiter_deletes = limiter_.deletes();
+  c.head.stats = StatsLocked();
+  // Start the next interval.
+  if (!tracking_) dirty_.assign(st.num_slots(), 0);
+  for (size_t slot : dirty_slots_) dirty_[slot] = 0;
+  dirty_slots_.clear();
+  link_owners_.clear();
+  link_successors_.clear();
+  tracking_ = true;
+  changes_from_ = st.next_key();
+  return c;
+}
+
 void Table::Restore(const TableState& state) {
   const StorageSnapshot& s = state.storage;
   auto storage = std::make_unique<StepStorage>(LayoutFor(options_, s.demo_count));
   storage->Restore(s);
   if (state.weights.size() != storage->size()) {
-    throw Error(ErrorCode::kCorrupt, "replay table '" + options_.name +
-                                         "' checkpoint: one weight per step expected");
+    throw Error(ErrorCode::kCorrupt,
+                "replay table '" + options_.name + "' checkpoint: one weight per step expected");
   }
   auto selector = MakeSelector(storage->num_slots());
   // Weights are p^α of the checkpoint's α; re-express them for this table's α.
   const bool prioritized = options_.selector == "prioritized";
-  const double exponent = (prioritized && state.options.selector == "prioritized" &&
-                           state.options.alpha > 0.0)
-                              ? options_.alpha / state.options.alpha
-                              : 1.0;
+  const double exponent =
+      (prioritized && state.options.selector == "prioritized" && state.options.alpha > 0.0)
+          ? options_.alpha / state.options.alpha
+          : 1.0;
   size_t i = 0;
   auto put = [&](uint64_t key) {
     const double w = state.weights[i++];
     if (!std::isfinite(w) || w <= 0.0) {
-      throw Error(ErrorCode::kCorrupt, "replay table '" + options_.name +
-                                           "' checkpoint: non-positive selection weight");
+      throw Error(ErrorCode::kCorrupt,
+                  "replay table '" + options_.name + "' checkpoint: non-positive selection weight");
     }
     // The selector takes priorities: invert its ^α (exact up to float rounding).
     const double as_weight = std::pow(w, exponent);
@@ -349,6 +421,11 @@ void Table::Restore(const TableState& state) {
   std::lock_guard lock(mu_);
   storage_ = std::move(storage);
   selector_ = std::move(selector);
+  tracking_ = false;  // the next Changes() is a full one
+  dirty_.clear();
+  dirty_slots_.clear();
+  link_owners_.clear();
+  link_successors_.clear();
   max_priority_ = state.max_priority > 0.0 ? state.max_priority : options_.initial_priority;
   limiter_.SetCounts(state.limiter_inserts, state.limiter_samples, state.limiter_deletes);
   const TableStats old = state.stats;

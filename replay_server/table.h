@@ -11,7 +11,8 @@
 // Thread-safety: every public method is thread-safe (the table owns a mutex; storage, selector
 // and rate limiter are only touched under it). Insert and Sample may wait, always with a
 // timeout; Close() wakes every waiter with kClosed. Checkpoint() holds the lock only for a
-// copy of the live contents (memcpy speed, ~10 ms per 10^6 Hopper steps).
+// copy of the live contents (memcpy speed, ~10 ms per 10^6 Hopper steps); Changes() only for a
+// copy of what changed.
 #pragma once
 
 #include <chrono>
@@ -39,7 +40,7 @@ struct TableOptions {
   std::string selector = "prioritized";  // "prioritized" or "uniform"
   uint32_t obs_dim = 0;
   uint32_t act_dim = 0;
-  size_t capacity = 1'000'000;     // agent steps
+  size_t capacity = 1'000'000;  // agent steps
   double alpha = 0.6;
   double beta0 = 0.4;
   uint64_t beta_anneal_batches = 100'000;
@@ -47,7 +48,7 @@ struct TableOptions {
   // Largest raw priority an update may set: larger (and non-finite or negative) ones are counted
   // as invalid and dropped, so one bad or forged update cannot take over sampling.
   double max_priority = 1e6;
-  double demo_bonus = 1.0;         // ε_D
+  double demo_bonus = 1.0;  // ε_D
   uint32_t max_chunk_steps = 1000;
   uint32_t max_batch_size = 1024;
   uint32_t max_sequence_length = 64;  // n + 1 rows
@@ -70,7 +71,7 @@ struct InsertResult {
 
 struct SampleSpec {
   uint32_t batch_size = 256;
-  uint32_t sequence_length = 2;    // n + 1
+  uint32_t sequence_length = 2;  // n + 1
   float min_demo_fraction = 0.0f;
   std::chrono::milliseconds timeout{1000};
 };
@@ -89,6 +90,23 @@ struct TableState {
   double max_priority = 1.0;
   uint64_t limiter_inserts = 0, limiter_samples = 0, limiter_deletes = 0;
   TableStats stats;
+};
+
+// What a table changed since its previous Changes() call, for incremental checkpoints: the agent
+// rows added since then, the selection weights of older rows that priority updates changed, and
+// the chunk links set on older rows. Its cost follows the work done since the last call, not the
+// capacity (a full one copies everything, as Checkpoint() does).
+struct TableChanges {
+  bool full = false;
+  TableState head;         // options, key counters, streams, limiter counts, stats;
+                           // head.storage holds the new agent rows (no demos), head.weights
+                           // one weight per such row
+  uint64_t first_key = 0;  // key of head.storage's first agent row
+  StorageSnapshot demos;   // full only: the demo region (no agent rows)
+  std::vector<float> demo_weights;     // always: every demo row's weight (demos are never evicted)
+  std::vector<uint64_t> updated_keys;  // older live agent rows whose weight changed ...
+  std::vector<float> updated_weights;  // ... and their weights now
+  std::vector<uint64_t> link_owners, link_successors;  // boundary successors set on older rows
 };
 
 class Table {
@@ -115,8 +133,14 @@ class Table {
   void Close();
 
   TableStats Stats() const;
+  // Counts steps that a previous server process inserted after its last checkpoint (it died):
+  // they are gone, and the counts say so (core/common/persistent_counters.h).
+  void AddLostToRestarts(uint64_t steps);
   const TableOptions& options() const { return options_; }
   TableState Checkpoint() const;
+  // Everything when `full` or on the first call, else what changed since the previous call. The
+  // first call turns on change tracking (one byte per slot).
+  TableChanges Changes(bool full);
   // Replaces the contents with a checkpoint's. The checkpoint's dims must match; its capacity
   // may be smaller or equal. Error(kLayoutMismatch/kInvalidArgument/kCorrupt) otherwise.
   void Restore(const TableState& state);
@@ -137,6 +161,12 @@ class Table {
   std::mt19937_64 rng_;
   double max_priority_;
   TableStats stats_;
+  // Change tracking for Changes(), on after its first call.
+  bool tracking_ = false;
+  uint64_t changes_from_ = 0;   // agent rows from this key on are new since the last call
+  std::vector<uint8_t> dirty_;  // per slot: weight changed since the last call
+  std::vector<size_t> dirty_slots_;
+  std::vector<uint64_t> link_owners_, link_successors_;
 };
 
 }  // namespace apprentice::replay

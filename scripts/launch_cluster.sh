@@ -189,7 +189,7 @@ start_role() {  # key [resume flags...]
     discriminator) start discriminator discriminator "$run_dir/logs/discriminator.log" "$BIN/apprentice-discriminator" "${common[@]}" --id discriminator "$@" ;;
     learner) start learner learner "$run_dir/logs/learner.log" "$BIN/apprentice-learner" "${common[@]}" --id learner "$@" ;;
     evaluator) start evaluator evaluator "$run_dir/logs/evaluator.log" "$BIN/apprentice-actor" "${common[@]}" --eval --id evaluator ;;
-    actor-*) start_actor "${key#actor-}" ;;
+    actor-*) start_actor "${key#actor-}" "$@" ;;
   esac
 }
 resume_flags() {  # role: the flags of its first start
@@ -208,11 +208,14 @@ start_role learner $(resume_flags learner)
 check_started learner 1
 start_role evaluator
 num_actors=$((actors_per_core * cores))
-start_actor() {  # index: actor i runs on core i / actors_per_core
-  start "actor-$1" "actor $1" "$run_dir/logs/actor-$1.log" "$BIN/apprentice-actor" "${common[@]}" \
-    --index "$1" --num-actors "$num_actors" --cpu "$(($1 / actors_per_core))" --id "actor-$1"
+start_actor() {  # index [--resume]: actor i runs on core i / actors_per_core
+  local i=$1; shift
+  # Its step counters outlive it (--counters); a restarted actor goes on from them (--resume).
+  start "actor-$i" "actor $i" "$run_dir/logs/actor-$i.log" "$BIN/apprentice-actor" "${common[@]}" \
+    --index "$i" --num-actors "$num_actors" --cpu "$((i / actors_per_core))" --id "actor-$i" \
+    --counters "$run_dir/checkpoints/actor-$i.counters" "$@"
 }
-for ((i = 0; i < num_actors; i++)); do start_actor "$i"; done
+for ((i = 0; i < num_actors; i++)); do start_actor "$i" $([ -n "$resume" ] && echo --resume); done
 check_started evaluator 1
 if [ -n "$hosts" ]; then
   # Remote actors need only the run name: they read the config from the run config topic.
@@ -226,16 +229,17 @@ if [ -n "$hosts" ]; then
     done
   done <"$hosts"
 fi
+monitor_csv=$run_dir/monitor.csv  # a restarted monitor writes a new file (below); this follows it
 start monitor monitor "$run_dir/logs/monitor.log" "$BIN/apprentice-monitor" --run "$name" --plain \
-  --csv "$run_dir/monitor.csv" --jsonl "$run_dir/stats.jsonl"
+  --csv "$monitor_csv" --jsonl "$run_dir/stats.jsonl"
 
-last_row() { [ -s "$run_dir/monitor.csv" ] && tail -n 1 "$run_dir/monitor.csv"; }
+last_row() { [ -s "$monitor_csv" ] && tail -n 1 "$monitor_csv"; }
 col() {  # column name -> value from the last row
-  [ -s "$run_dir/monitor.csv" ] || { echo 0; return; }
+  [ -s "$monitor_csv" ] || { echo 0; return; }
   awk -F, -v c="$1" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i } END { if (k) print $k; else print 0 }' \
-    <(head -n 1 "$run_dir/monitor.csv"; tail -n 1 "$run_dir/monitor.csv")
+    <(head -n 1 "$monitor_csv"; tail -n 1 "$monitor_csv")
 }
-best_eval() { [ -s "$run_dir/monitor.csv" ] && awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "eval_return") r = i; if ($i == "eval_episodes") e = i } next } $e > 0 && (b == "" || $r > b) { b = $r } END { print (b == "" ? "nan" : b) }' "$run_dir/monitor.csv" || echo nan; }
+best_eval() { cat "$run_dir"/monitor.csv* 2>/dev/null | awk -F, '$1 == "wall_s" { for (i = 1; i <= NF; i++) { if ($i == "eval_return") r = i; if ($i == "eval_episodes") e = i } next } e && $e > 0 && (b == "" || $r > b) { b = $r } END { print (b == "" ? "nan" : b) }'; }
 
 start_time=$SECONDS
 restarts=0
@@ -256,8 +260,10 @@ while :; do
       remote-*)
         echo "apprentice: ${roles[$key]} exited (remote actors are not restarted from here)"
         unset "pids[$key]"; continue ;;
-      monitor) start monitor monitor "$run_dir/logs/monitor.log" "$BIN/apprentice-monitor" --run "$name" --plain \
-                 --csv "$run_dir/monitor.csv.$SECONDS" --jsonl "$run_dir/stats.jsonl.$SECONDS"; continue ;;
+      monitor) monitor_csv=$run_dir/monitor.csv.$SECONDS
+               echo "apprentice: the monitor died; restarting it, writing $monitor_csv"
+               start monitor monitor "$run_dir/logs/monitor.log" "$BIN/apprentice-monitor" --run "$name" --plain \
+                 --csv "$monitor_csv" --jsonl "$run_dir/stats.jsonl.$SECONDS"; continue ;;
     esac
     [ -n "${restart_at[$key]:-}" ] && continue  # already scheduled
     wait "${pids[$key]}" 2>/dev/null
@@ -291,6 +297,7 @@ while :; do
     unset "restart_at[$key]"
     case "$key" in
       replay|learner|discriminator) start_role "$key" --resume --allow-fresh ;;
+      actor-*) start_role "$key" --resume ;;
       *) start_role "$key" ;;
     esac
   done
@@ -302,13 +309,16 @@ while :; do
       "$elapsed" "$env_steps" "$(col env_steps_per_s)" "$(col replay_inserts)" "$(col learner_updates)" "$(col updates_per_s)" \
       "$(col replay_size)" "$(col eval_return)" "$(col train_return)"
   fi
-  # Off-policy runs store every actor step in replay: published steps beyond the inserted ones by
-  # more than 50 % and 20k steps mean steps are being lost (warned at most every 30 s).
+  # Off-policy runs store every actor step in replay: each step the replay server acknowledged is
+  # inserted, rejected or counted as lost to a restart. Beyond what is in transit (stats are a
+  # second apart), a gap means steps vanish uncounted (warned at most every 30 s).
   case "$algorithm" in ddpgfd|ddpg|td3)
-    if [ "$SECONDS" -ge "${next_loss_warning:-0}" ] && awk -v a="$env_steps" -v i="$(col replay_inserts)" \
-        'BEGIN { exit !(a - i > 20000 && a - i > 0.5 * i) }'; then
+    acked=$(col actor_steps_acked) inserted=$(col replay_inserts)
+    accounted=$(awk -v i="$inserted" -v r="$(col replay_rejected_steps)" -v l="$(col replay_lost)" 'BEGIN { print i + r + l }')
+    if [ "$SECONDS" -ge "${next_loss_warning:-0}" ] && awk -v a="$acked" -v c="$accounted" -v r="$(col env_steps_per_s)" \
+        'BEGIN { exit !(a - c > 20000 && a - c > 3 * r) }'; then
       next_loss_warning=$((SECONDS + 30))
-      echo "apprentice: warning: actors published $env_steps steps but the replay server inserted $(col replay_inserts) (lost: a replay restart, or dropped chunks)" >&2
+      echo "apprentice: warning: the replay server acknowledged $acked steps of the actors but inserted, rejected or counted as lost only $accounted" >&2
     fi ;;
   esac
   if [ "${steps:-0}" != 0 ] && awk -v a="$env_steps" -v b="$steps" 'BEGIN { exit !(a + 0 >= b + 0) }'; then
@@ -321,5 +331,5 @@ stop_all
 status=0
 [[ "$reason" == failed* ]] && status=1
 echo "RESULT launch run=$name algorithm=$algorithm eval_return=$(col eval_return) best_eval_return=$(best_eval) env_steps=$(col env_steps) learner_updates=$(col learner_updates) wall_s=$((SECONDS - start_time)) restarts=$restarts status=$reason"
-echo "apprentice: logs, stats and checkpoints in $run_dir (curves: build/bin/apprentice-monitor plot --csv $run_dir/monitor.csv --out $run_dir/curves.png)"
+echo "apprentice: logs, stats and checkpoints in $run_dir (curves: build/bin/apprentice-monitor plot --csv $monitor_csv --out $run_dir/curves.png)"
 exit $status

@@ -44,7 +44,10 @@ std::vector<std::string> RowColumns() {
           "disc_policy_accuracy",
           "rejected",
           "replay_inserts",
-          "replay_rejects"};
+          "replay_rejects",
+          "actor_steps_acked",
+          "replay_rejected_steps",
+          "replay_lost"};
 }
 
 std::vector<double> RowValues(const MonitorRow& r) {
@@ -72,10 +75,14 @@ std::vector<double> RowValues(const MonitorRow& r) {
           r.disc_policy_accuracy,
           static_cast<double>(r.rejected),
           static_cast<double>(r.replay_inserts),
-          static_cast<double>(r.replay_rejects)};
+          static_cast<double>(r.replay_rejects),
+          static_cast<double>(r.actor_steps_acked),
+          static_cast<double>(r.replay_rejected_steps),
+          static_cast<double>(r.replay_lost)};
 }
 
-void RestartSafeCounts::Update(const std::string& sender, uint64_t incarnation, uint64_t count) {
+void RestartSafeCounts::Update(const std::string& sender, uint64_t incarnation, uint64_t count,
+                               bool total) {
   auto [it, fresh] = senders_.try_emplace(sender);
   Sender& s = it->second;
   if (!fresh && incarnation < s.incarnation) return;  // a late sample of a finished incarnation
@@ -83,6 +90,7 @@ void RestartSafeCounts::Update(const std::string& sender, uint64_t incarnation, 
     s.finished += s.count;  // the restarted sender counts from 0 again
     s.count = 0;
   }
+  if (total) s.finished = 0;  // ... unless it went on from its earlier count
   s.incarnation = incarnation;
   s.count = std::max(s.count, count);
 }
@@ -117,8 +125,18 @@ void StatsCollector::Poll() {
   });
   actors_.TakeValid(v_actors_, [&](const dds::ActorStats& s) {
     const std::string id(dds::GetString(s.header.sender_id));
-    actor_steps_.Update(id, s.header.incarnation, s.env_steps);
-    actor_state_[id] = {actor_steps_.Total(id), s.env_steps_per_s, s.evaluation, s.policy_version};
+    bool totals = false;
+    double acked = -1;
+    for (const auto& v : dds::View(s.extra)) {
+      const std::string_view name = dds::GetString(v.name);
+      if (name == "counts_resumed") totals = v.value > 0;
+      if (name == "steps_published") acked = v.value;
+    }
+    actor_steps_.Update(id, s.header.incarnation, s.env_steps, totals);
+    if (acked >= 0)
+      actor_acked_.Update(id, s.header.incarnation, static_cast<uint64_t>(acked), totals);
+    actor_state_[id] = {actor_steps_.Total(id), actor_acked_.Total(id), s.env_steps_per_s,
+                        s.evaluation, s.policy_version};
   });
   replay_.TakeValid(v_replay_, [&](const dds::ReplayStats& s) {
     latest_.replay_size = s.size;
@@ -128,6 +146,14 @@ void StatsCollector::Poll() {
     uint64_t rejects = 0;
     for (const auto& r : dds::View(s.rejects)) rejects += static_cast<uint64_t>(r.value);
     latest_.replay_rejects = rejects;
+    uint64_t rejected_steps = 0, lost = 0;
+    for (const auto& v : dds::View(s.extra)) {
+      const std::string_view name = dds::GetString(v.name);
+      if (name.ends_with(".rejected_steps")) rejected_steps += static_cast<uint64_t>(v.value);
+      if (name.ends_with(".lost_to_restarts")) lost += static_cast<uint64_t>(v.value);
+    }
+    latest_.replay_rejected_steps = rejected_steps;
+    latest_.replay_lost = lost;
   });
   discriminator_.TakeValid(v_disc_, [&](const dds::DiscriminatorStats& s) {
     latest_.discriminator_version = s.version;
@@ -150,14 +176,17 @@ MonitorRow StatsCollector::Row(double wall_s) const {
   MonitorRow row = latest_;
   row.wall_s = wall_s;
   row.env_steps = 0;
+  row.actor_steps_acked = 0;
   row.env_steps_per_s = 0;
   row.actors = 0;
   bool first = true;
   for (const auto& [id, a] : actor_state_) {
     if (a.evaluation) continue;
-    row.actor_policy_version = first ? a.policy_version : std::min(row.actor_policy_version, a.policy_version);
+    row.actor_policy_version =
+        first ? a.policy_version : std::min(row.actor_policy_version, a.policy_version);
     first = false;
     row.env_steps += a.env_steps;
+    row.actor_steps_acked += a.steps_acked;
     row.env_steps_per_s += a.rate;
     ++row.actors;
   }

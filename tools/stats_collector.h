@@ -27,26 +27,32 @@ struct MonitorRow {
   double critic_loss = 0, actor_loss = 0, mean_q = 0;
   uint64_t replay_size = 0, demo_count = 0;
   double replay_samples_per_s = 0;
-  double train_return = 0;         // mean dense return of the last training episodes
+  double train_return = 0;  // mean dense return of the last training episodes
   double train_sparse_return = 0;
-  double eval_return = 0;          // mean dense return of the last evaluation episodes
+  double eval_return = 0;  // mean dense return of the last evaluation episodes
   double eval_success = 0;
   uint64_t eval_episodes = 0;
   uint64_t discriminator_version = 0;
   double disc_expert_accuracy = 0, disc_policy_accuracy = 0;
-  uint64_t rejected = 0;           // stats samples this monitor rejected
-  uint64_t replay_inserts = 0;     // ReplayStats.total_inserts: agent steps the replay took
-  uint64_t replay_rejects = 0;     // sum of the replay server's reject counters
+  uint64_t rejected = 0;        // stats samples this monitor rejected
+  uint64_t replay_inserts = 0;  // ReplayStats.total_inserts: agent steps the replay took
+  uint64_t replay_rejects = 0;  // sum of the replay server's reject counters
+  // Step accounting (README "Faults and loss bounds"): what the actors had acknowledged by a
+  // replay server (restarts included) against what it inserted, rejected, or lost to restarts.
+  uint64_t actor_steps_acked = 0;
+  uint64_t replay_rejected_steps = 0;
+  uint64_t replay_lost = 0;
 };
 
 // A counter each sender publishes from its own start (e.g. an actor's env_steps): the sum over
 // senders, kept from going backwards when a sender restarts. Per sender id, the last count of
 // every finished incarnation (header.incarnation: the node's start time) is kept and the newest
 // incarnation's count added to it. Samples of an older incarnation than the newest seen are
-// ignored.
+// ignored. A sender that itself goes on counting from its earlier incarnation (an actor with
+// --counters --resume: `total` true) reports totals, which replace rather than add.
 class RestartSafeCounts {
  public:
-  void Update(const std::string& sender, uint64_t incarnation, uint64_t count);
+  void Update(const std::string& sender, uint64_t incarnation, uint64_t count, bool total = false);
   // finished incarnations + the current count, of one sender (0 when never seen).
   uint64_t Total(const std::string& sender) const;
 
@@ -90,12 +96,13 @@ class StatsCollector {
   bool seen_learner_ = false;
   struct ActorState {
     uint64_t env_steps;
+    uint64_t steps_acked;
     double rate;
     bool evaluation;
     uint64_t policy_version;
   };
   std::map<std::string, ActorState> actor_state_;
-  RestartSafeCounts actor_steps_;
+  RestartSafeCounts actor_steps_, actor_acked_;
   std::deque<double> train_returns_, train_sparse_, eval_returns_, eval_success_;
 };
 

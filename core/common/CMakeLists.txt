@@ -1,3 +1,3 @@
 apprentice_library(apprentice_common
-  SOURCES error.cc config.cc logging.cc signals.cc checksummed_file.cc
+  SOURCES error.cc config.cc logging.cc signals.cc checksummed_file.cc persistent_counters.cc
   DEPS yaml-cpp spdlog::spdlog fmt::fmt Threads::Threads)

@@ -60,7 +60,8 @@ void WriteFileAtomically(const std::string& path, std::initializer_list<std::str
     IoFail(path, "rename failed");
   }
   // Make the rename itself durable.
-  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  const std::filesystem::path dir =
+      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     ::fsync(dfd);
@@ -70,14 +71,16 @@ void WriteFileAtomically(const std::string& path, std::initializer_list<std::str
 
 void WriteChecksummedFile(const std::string& path, std::string_view magic, uint32_t version,
                           std::string_view payload) {
-  if (magic.size() != 8) throw Error(ErrorCode::kInvalidArgument, "file magic must have 8 characters");
+  if (magic.size() != 8)
+    throw Error(ErrorCode::kInvalidArgument, "file magic must have 8 characters");
   std::string header(magic);
   header.append(reinterpret_cast<const char*>(&version), sizeof version);
   const uint64_t size = payload.size();
   header.append(reinterpret_cast<const char*>(&size), sizeof size);
   const uint64_t checksum = Fnv1a64(payload);
-  WriteFileAtomically(path, {header, payload,
-                             std::string_view(reinterpret_cast<const char*>(&checksum), sizeof checksum)});
+  WriteFileAtomically(
+      path, {header, payload,
+             std::string_view(reinterpret_cast<const char*>(&checksum), sizeof checksum)});
 }
 
 std::string ReadChecksummedFile(const std::string& path, std::string_view magic, uint32_t version) {
@@ -86,24 +89,114 @@ std::string ReadChecksummedFile(const std::string& path, std::string_view magic,
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string bytes = buffer.str();
-  auto corrupt = [&](const std::string& what) { return Error(ErrorCode::kCorrupt, path + ": " + what); };
+  auto corrupt = [&](const std::string& what) {
+    return Error(ErrorCode::kCorrupt, path + ": " + what);
+  };
   constexpr size_t kHeader = 8 + sizeof(uint32_t) + sizeof(uint64_t);
-  if (bytes.size() < kHeader + sizeof(uint64_t)) throw corrupt("truncated (shorter than its header)");
-  if (std::string_view(bytes).substr(0, 8) != magic) throw corrupt("not a file of this kind (wrong magic)");
+  if (bytes.size() < kHeader + sizeof(uint64_t))
+    throw corrupt("truncated (shorter than its header)");
+  if (std::string_view(bytes).substr(0, 8) != magic)
+    throw corrupt("not a file of this kind (wrong magic)");
   uint32_t file_version;
   uint64_t size;
   std::memcpy(&file_version, bytes.data() + 8, sizeof file_version);
   std::memcpy(&size, bytes.data() + 12, sizeof size);
   if (file_version != version)
-    throw corrupt("format version " + std::to_string(file_version) + ", expected " + std::to_string(version));
+    throw corrupt("format version " + std::to_string(file_version) + ", expected " +
+                  std::to_string(version));
   if (size != bytes.size() - kHeader - sizeof(uint64_t))
-    throw corrupt("truncated or padded: header says " + std::to_string(size) + " payload bytes, file has " +
+    throw corrupt("truncated or padded: header says " + std::to_string(size) +
+                  " payload bytes, file has " +
                   std::to_string(bytes.size() - kHeader - sizeof(uint64_t)));
   std::string payload = bytes.substr(kHeader, size);
   uint64_t checksum;
   std::memcpy(&checksum, bytes.data() + kHeader + size, sizeof checksum);
   if (checksum != Fnv1a64(payload)) throw corrupt("checksum mismatch");
   return payload;
+}
+
+namespace {
+
+std::string RecordHeader(std::string_view magic, uint32_t version, uint64_t size) {
+  if (magic.size() != 8)
+    throw Error(ErrorCode::kInvalidArgument, "file magic must have 8 characters");
+  std::string header(magic);
+  header.append(reinterpret_cast<const char*>(&version), sizeof version);
+  header.append(reinterpret_cast<const char*>(&size), sizeof size);
+  return header;
+}
+
+}  // namespace
+
+uint64_t AppendChecksummedRecord(const std::string& path, std::string_view magic, uint32_t version,
+                                 std::string_view payload) {
+  const std::string header = RecordHeader(magic, version, payload.size());
+  const uint64_t checksum = Fnv1a64(payload);
+  const bool existed = std::filesystem::exists(path);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) IoFail(path, "cannot open for appending");
+  try {
+    WriteAll(fd, header.data(), header.size(), path);
+    WriteAll(fd, payload.data(), payload.size(), path);
+    WriteAll(fd, reinterpret_cast<const char*>(&checksum), sizeof checksum, path);
+    if (::fsync(fd) != 0) IoFail(path, "fsync failed");
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  const off_t end = ::lseek(fd, 0, SEEK_END);
+  ::close(fd);
+  if (end < 0) IoFail(path, "cannot read the file size");
+  if (!existed) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    const std::string dir = parent.empty() ? std::string(".") : parent.string();
+    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+      ::fsync(dfd);
+      ::close(dfd);
+    }
+  }
+  return static_cast<uint64_t>(end);
+}
+
+std::vector<std::string> ReadChecksummedRecords(const std::string& path, std::string_view magic,
+                                                uint32_t version, uint64_t valid_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorCode::kIo, path + ": cannot open");
+  std::string bytes(valid_bytes, '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(valid_bytes));
+  auto corrupt = [&](const std::string& what) {
+    return Error(ErrorCode::kCorrupt, path + ": " + what);
+  };
+  if (static_cast<uint64_t>(in.gcount()) != valid_bytes) {
+    throw corrupt("shorter (" + std::to_string(in.gcount()) + " bytes) than the " +
+                  std::to_string(valid_bytes) + " its manifest recorded");
+  }
+  constexpr size_t kHeader = 8 + sizeof(uint32_t) + sizeof(uint64_t);
+  std::vector<std::string> records;
+  size_t pos = 0;
+  while (pos < bytes.size()) {
+    const std::string at = " (record at byte " + std::to_string(pos) + ")";
+    if (bytes.size() - pos < kHeader + sizeof(uint64_t)) throw corrupt("truncated record" + at);
+    if (std::string_view(bytes).substr(pos, 8) != magic) throw corrupt("wrong record magic" + at);
+    uint32_t record_version;
+    uint64_t size;
+    std::memcpy(&record_version, bytes.data() + pos + 8, sizeof record_version);
+    std::memcpy(&size, bytes.data() + pos + 12, sizeof size);
+    if (record_version != version) {
+      throw corrupt("record format version " + std::to_string(record_version) + ", expected " +
+                    std::to_string(version) + at);
+    }
+    if (size > bytes.size() - pos - kHeader - sizeof(uint64_t))
+      throw corrupt("truncated record" + at);
+    std::string payload = bytes.substr(pos + kHeader, size);
+    uint64_t checksum;
+    std::memcpy(&checksum, bytes.data() + pos + kHeader + size, sizeof checksum);
+    if (checksum != Fnv1a64(payload)) throw corrupt("checksum mismatch" + at);
+    records.push_back(std::move(payload));
+    pos += kHeader + size + sizeof(uint64_t);
+  }
+  return records;
 }
 
 void PayloadWriter::PutBytes(std::string_view bytes) {
@@ -119,6 +212,8 @@ std::string PayloadReader::GetBytes() {
   return s;
 }
 
-void PayloadReader::Fail(const char* what) const { throw Error(ErrorCode::kCorrupt, source_ + ": " + what); }
+void PayloadReader::Fail(const char* what) const {
+  throw Error(ErrorCode::kCorrupt, source_ + ": " + what);
+}
 
 }  // namespace apprentice

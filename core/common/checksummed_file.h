@@ -9,6 +9,7 @@
 #include <initializer_list>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace apprentice {
 
@@ -25,6 +26,20 @@ void WriteChecksummedFile(const std::string& path, std::string_view magic, uint3
 // The payload. Throws Error(kIo) when the file cannot be opened, Error(kCorrupt) naming the
 // file when the magic, version, length or checksum is wrong.
 std::string ReadChecksummedFile(const std::string& path, std::string_view magic, uint32_t version);
+
+// Append-only journals (incremental checkpoints): a file of records, each framed as
+//   magic (8 bytes) · format version u32 · payload size u64 · payload · FNV-1a 64 of payload u64.
+// AppendChecksummedRecord appends one record and fsyncs the file (and, when it created the file,
+// its directory); it returns the file's size after the record. A crash may leave a torn record at
+// the end: readers take only the first `valid_bytes` (what a manifest recorded after the append).
+// Throws Error(kIo) naming the file.
+uint64_t AppendChecksummedRecord(const std::string& path, std::string_view magic, uint32_t version,
+                                 std::string_view payload);
+// The payloads of the records in the first valid_bytes of path. Error(kIo) when the file cannot be
+// opened, Error(kCorrupt) naming the file when it is shorter than valid_bytes or a record in that
+// range is damaged.
+std::vector<std::string> ReadChecksummedRecords(const std::string& path, std::string_view magic,
+                                                uint32_t version, uint64_t valid_bytes);
 
 // Appends/reads little-endian scalars and length-prefixed blobs to/from a payload.
 class PayloadWriter {
@@ -48,7 +63,8 @@ class PayloadWriter {
 // Every read is bounds-checked: reading past the end throws Error(kCorrupt) naming `source`.
 class PayloadReader {
  public:
-  PayloadReader(std::string_view payload, std::string source) : in_(payload), source_(std::move(source)) {}
+  PayloadReader(std::string_view payload, std::string source)
+      : in_(payload), source_(std::move(source)) {}
   template <typename T>
   T Get() {
     T v;

@@ -7,10 +7,12 @@
 #                 server's resumed count); 0 when the replay server lives
 #   lost updates  the same with learner_updates (the learner's resumed count)
 # The stats come once a second, so a loss under a second's work may read as 0.
-# At the end: silent loss = actors' published steps - replay inserted - replay rejects - the
-# steps lost by replay restarts (what no counter accounts for; a killed actor's unsent partial
-# chunk shows here), and orphans: processes of the run left after the launcher ended. Then a
-# second run whose launcher is killed with SIGKILL: its children must be gone within 15 s.
+# At the end the actors are paused (apprentice-ctl pause) until what is in transit has settled,
+# and silent loss = the steps the replay server acknowledged to the actors (their
+# steps_published, restarts included: actor_steps_acked) - inserted - rejected - counted as lost
+# to replay restarts (replay_lost, from the server's insert tally): the steps no counter accounts
+# for. Orphans: processes of the run left after the launcher ended. Then a second run whose
+# launcher is killed with SIGKILL: its children must be gone within 15 s.
 # Usage: bench.sh faults [WALL_S]
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -92,14 +94,18 @@ if kill -0 "$replay" 2>/dev/null && awk -v a="$(col replay_inserts)" -v b="$befo
 else
   echo "faults: SIGSTOP of the replay server: not inserting again"
 fi
+build/bin/apprentice-ctl --run "$name" --target actor --timeout 10 pause >/dev/null 2>&1 ||
+  echo "faults: apprentice-ctl pause failed"
+sleep 6  # acknowledgements settle, the replay server inserts what it holds, stats go out twice
+stepped=$(col env_steps) acked=$(col actor_steps_acked) inserted=$(col replay_inserts)
+rejected=$(col replay_rejected_steps) counted_lost=$(col replay_lost)
+silent=$(awk -v a="$acked" -v i="$inserted" -v r="$rejected" -v l="$counted_lost" 'BEGIN { print a - i - r - l }')
+echo "faults: actors stepped $stepped steps, $acked acknowledged by the replay server; it inserted $inserted, rejected $rejected, counted $counted_lost as lost to its restart (measured from the monitor: $replay_lost); unaccounted $silent"
 wait "$launcher"
 status=$?
 grep "^RESULT launch" "$log"
 [ "$status" = 0 ] || { echo "faults: the launcher exited with $status"; tail -n 20 "$log"; }
-published=$(col env_steps) inserted=$(col replay_inserts) rejects=$(col replay_rejects)
-silent=$(awk -v p="$published" -v i="$inserted" -v r="$rejects" -v l="$replay_lost" 'BEGIN { d = p - i - r - l; print (d > 0 ? d : 0) }')
-echo "faults: actors published $published steps, replay inserted $inserted, rejects $rejects, lost by the replay restart $replay_lost"
-grep "warning: actors published" "$log" | head -n 3
+grep "warning: the replay server acknowledged" "$log" | head -n 3
 sleep 2
 orphans=$(pgrep -f -- "run[.]name=$name|--run[ ]$name( |\$)" | wc -l)
 

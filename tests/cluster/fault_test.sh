@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Faults a cluster must survive. In a small DDPGfD run on the default task (demos shipped), the
-# replay server, the learner and the evaluator are each killed with SIGKILL and the replay server
-# is stopped (SIGSTOP) for a few seconds: the launcher restarts each from its checkpoint, logs the
-# cause, and the run reaches its budget with exit 0, the replay holding the demonstrations exactly
-# once and no process left behind. Then the launcher itself is killed with SIGKILL: every child
-# must stop by itself within a few seconds.
+# replay server, the learner, the evaluator and an actor are each killed with SIGKILL and the
+# replay server is stopped (SIGSTOP) for a few seconds: the launcher restarts each from its
+# checkpoint, logs the cause, and the run reaches its budget with exit 0, the replay holding the
+# demonstrations exactly once, learner updates not going back by more than a checkpoint
+# interval's worth, every acknowledged step accounted for (inserted, rejected or counted as lost,
+# within what the replay kill can leave in its DDS reader), and no process left behind. Then the
+# launcher itself is killed with SIGKILL: every child must stop by itself within a few seconds.
 #   fault_test.sh SOURCE_DIR
 set -uo pipefail
 cd "$1"
@@ -27,21 +29,49 @@ col() {  # column name -> value in the last monitor row
 overrides=(--set learner.checkpoint.every_s=4 --set replay.checkpoint.every_s=4 --set learner.pretrain.steps=200
            --set replay.tables.prioritized.min_size_to_sample=200)
 
-scripts/launch_cluster.sh --no-setup --name "$name" --cores 1 --set budget.wall_s=75 "${overrides[@]}" >"$log" 2>&1 &
+scripts/launch_cluster.sh --no-setup --name "$name" --cores 1 --set budget.wall_s=95 "${overrides[@]}" >"$log" 2>&1 &
 launcher=$!
 wait_for 60 test -s "runs/$name/checkpoints/replay.ckpt" || fail "no replay checkpoint after 60 s"
 kill -KILL "$(pid_of replay)" || fail "no replay server to kill"
 wait_for 30 grep -q "the replay-server died (signal KILL); restarting it" "$log" || fail "the replay server was not restarted"
 wait_for 30 test -s "runs/$name/checkpoints/learner.ckpt" || fail "no learner checkpoint"
 sleep 3
+updates_before=$(col learner_updates | cut -d. -f1) rate=$(col updates_per_s | cut -d. -f1)
+rows_before=$(rows)
 kill -KILL "$(pid_of learner)" || fail "no learner to kill"
 wait_for 30 grep -q "the learner died (signal KILL); restarting it" "$log" || fail "the learner was not restarted"
+sleep 8
+# Resumed from a checkpoint at most 4 s old: the lowest count the restarted learner reports may
+# be up to 4 s (+ 1 s of stats lag) of updates lower, never a fresh start.
+lowest=$(awk -F, -v from="$rows_before" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "learner_updates") k = i; next }
+  NR - 1 > from { v = int($k); if (m == "" || v < m) m = v } END { print (m == "" ? 0 : m) }' "runs/$name/monitor.csv")
+[ "$lowest" -ge $((updates_before - 5 * rate - 200)) ] ||
+  fail "learner updates went back from $updates_before to $lowest after its restart (more than a checkpoint interval at $rate/s)"
+echo "learner restart: $updates_before updates before the kill, $lowest the lowest after ($rate/s)"
 sleep 4
 kill -KILL "$(pid_of evaluator)" || fail "no evaluator to kill"
 wait_for 30 grep -q "the evaluator died (signal KILL); restarting it" "$log" || fail "the evaluator was not restarted"
 sleep 3
+kill -KILL "$(pid_of actor-0)" || fail "no actor-0 to kill"
+wait_for 30 grep -q "the actor 0 died (signal KILL); restarting it" "$log" || fail "actor-0 was not restarted"
+sleep 3
 replay=$(pid_of replay)
 kill -STOP "$replay" && sleep 5 && kill -CONT "$replay"
+sleep 3
+# Accounting, with the actors paused so that nothing is in transit: every step the replay server
+# acknowledged was inserted, rejected, or counted as lost to its restart (its insert tally). What
+# the killed server held in its DDS reader unread (at most chunk_backlog + 8 chunks of 16 steps)
+# is the only gap allowed; a killed actor's chunks may arrive unacknowledged (negative gap).
+build/bin/apprentice-ctl --run "$name" --target actor --timeout 10 pause >/dev/null || fail "apprentice-ctl pause failed"
+sleep 5
+acked=$(col actor_steps_acked | cut -d. -f1) inserted=$(col replay_inserts | cut -d. -f1)
+rejected=$(col replay_rejected_steps | cut -d. -f1) lost=$(col replay_lost | cut -d. -f1)
+gap=$((acked - inserted - rejected - lost))
+echo "accounting: acknowledged $acked, inserted $inserted, rejected $rejected, lost to the replay restart $lost: gap $gap"
+[ "$acked" -gt 0 ] || fail "no acknowledged actor steps in the monitor"
+[ "$gap" -le $(((32 + 8) * 16)) ] && [ "$gap" -ge $((-2 * 16 * 16)) ] ||
+  fail "acknowledged steps unaccounted for: $gap (acked $acked, inserted $inserted, rejected $rejected, lost $lost)"
+build/bin/apprentice-ctl --run "$name" --target actor --timeout 10 resume >/dev/null || fail "apprentice-ctl resume failed"
 wait "$launcher"
 status=$?
 [ "$status" = 0 ] || fail "the launcher exited with $status after the faults"

@@ -50,7 +50,9 @@ TEST(ChecksummedFileTest, RoundTripAndEveryKindOfDamage) {
     std::ifstream in(path, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
-  auto write = [&](const std::string& b) { std::ofstream(path, std::ios::binary | std::ios::trunc) << b; };
+  auto write = [&](const std::string& b) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << b;
+  };
   std::string flipped = bytes;
   flipped[30] ^= 0x40;
   write(flipped);
@@ -66,6 +68,40 @@ TEST(ChecksummedFileTest, RoundTripAndEveryKindOfDamage) {
   int files = 0;
   for (auto& e : fs::directory_iterator(fs::path(path).parent_path())) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
+}
+
+TEST(ChecksummedFileTest, JournalRecordsReadUpToTheValidLengthAndDamageNamesTheFile) {
+  const std::string path = TempPath("journal.log");
+  const uint64_t after_one = AppendChecksummedRecord(path, "APJRNL01", 1, "first");
+  const uint64_t after_two = AppendChecksummedRecord(path, "APJRNL01", 1, std::string(1000, 'x'));
+  EXPECT_GT(after_two, after_one);
+  EXPECT_EQ(fs::file_size(path), after_two);
+  auto records = ReadChecksummedRecords(path, "APJRNL01", 1, after_two);
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0], "first");
+  EXPECT_EQ(records[1], std::string(1000, 'x'));
+  // What a manifest recorded after the first append: the second record is not read.
+  EXPECT_EQ(ReadChecksummedRecords(path, "APJRNL01", 1, after_one).size(), 1u);
+  // A torn tail beyond the valid length is ignored.
+  { std::ofstream(path, std::ios::app | std::ios::binary) << "torn"; }
+  EXPECT_EQ(ReadChecksummedRecords(path, "APJRNL01", 1, after_two).size(), 2u);
+  // A flipped byte inside the valid part, a valid length beyond the file, a wrong magic.
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(after_one + 30));
+    f.write("!", 1);
+  }
+  for (const auto& [valid, magic] :
+       {std::pair{after_two, "APJRNL01"}, std::pair{after_two + 100, "APJRNL01"},
+        std::pair{after_one, "APJRNL02"}}) {
+    try {
+      ReadChecksummedRecords(path, magic, 1, valid);
+      FAIL() << "read a damaged journal (" << valid << ", " << magic << ")";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kCorrupt);
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

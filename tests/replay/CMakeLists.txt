@@ -20,3 +20,6 @@ add_dependencies(replay_process_test apprentice-replay-server replay_fake_actor 
 
 # Peers of scripts/bench/replay.sh (publisher, learner, stats watcher).
 apprentice_executable(replay_bench_peer SOURCES replay_bench_peer.cc DEPS apprentice_dds CLI11::CLI11)
+
+# scripts/bench.sh replay_checkpoint: full vs incremental checkpoint cost against capacity.
+apprentice_executable(replay_checkpoint_bench SOURCES replay_checkpoint_bench.cc DEPS apprentice_replay CLI11::CLI11)

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <tuple>
 
 #include "core/common/error.h"
 #include "tests/replay/test_util.h"
@@ -18,8 +21,9 @@ namespace fs = std::filesystem;
 class CheckpointTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("apprentice_ckpt_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("apprentice_ckpt_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
     path_ = (dir_ / "replay.ckpt").string();
   }
@@ -39,8 +43,8 @@ class CheckpointTest : public ::testing::Test {
     const auto demos = testing::MakeDemos(3, 2, 2, 5);
     table_ = std::make_unique<Table>(Options(), &demos);
     for (int c = 0; c < 9; ++c) {
-      auto chunk = testing::MakeChunk(3, 2, 10, 10.0f * c, c % 2 == 0,
-                                      {{4, step_flags::kTruncated}});
+      auto chunk =
+          testing::MakeChunk(3, 2, 10, 10.0f * c, c % 2 == 0, {{4, step_flags::kTruncated}});
       chunk.episode_id = static_cast<uint64_t>(c / 2);
       table_->Insert(chunk.view(), 10ms);
     }
@@ -75,8 +79,8 @@ class CheckpointTest : public ::testing::Test {
 TEST_F(CheckpointTest, RoundTripRestoresEveryTable) {
   const auto states = MakeStates();
   WriteCheckpoint(path_, states);
-  for (const auto& entry : fs::directory_iterator(dir_)) {
-    EXPECT_EQ(entry.path().filename(), "replay.ckpt");  // no temporary left behind
+  for (const auto& entry : fs::recursive_directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();  // none left
   }
   const auto loaded = ReadCheckpoint(path_);
   ASSERT_EQ(loaded.size(), 2u);
@@ -125,7 +129,7 @@ TEST_F(CheckpointTest, FlippedByteIsDetected) {
     f.seekp(2);
     f.write("X", 1);
   }
-  ExpectCorrupt("bad magic");
+  ExpectCorrupt("wrong magic");
 }
 
 TEST_F(CheckpointTest, TruncationIsDetected) {
@@ -146,6 +150,153 @@ TEST_F(CheckpointTest, MissingFileIsAnIoError) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kIo);
   }
+}
+
+// The state a checkpoint read back must equal the table's own, field by field.
+void ExpectSameState(const TableState& got, const TableState& want) {
+  const StorageSnapshot &g = got.storage, &w = want.storage;
+  EXPECT_EQ(g.demo_count, w.demo_count);
+  EXPECT_EQ(g.oldest_key, w.oldest_key);
+  EXPECT_EQ(g.next_key, w.next_key);
+  EXPECT_EQ(g.observations, w.observations);
+  EXPECT_EQ(g.actions, w.actions);
+  EXPECT_EQ(g.rewards, w.rewards);
+  EXPECT_EQ(g.dense_rewards, w.dense_rewards);
+  EXPECT_EQ(g.log_probs, w.log_probs);
+  EXPECT_EQ(g.flags, w.flags);
+  EXPECT_EQ(g.policy_versions, w.policy_versions);
+  EXPECT_EQ(g.boundary_owner, w.boundary_owner);
+  EXPECT_EQ(g.boundary_successor, w.boundary_successor);
+  EXPECT_EQ(g.boundary_next_obs, w.boundary_next_obs);
+  auto streams = [](const StorageSnapshot& s) {
+    std::vector<std::tuple<std::string, uint64_t, uint64_t>> v;
+    for (const auto& st : s.streams) v.emplace_back(st.id, st.episode_id, st.last_key);
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  EXPECT_EQ(streams(g), streams(w));
+  EXPECT_EQ(got.weights, want.weights);
+  EXPECT_EQ(got.max_priority, want.max_priority);
+  EXPECT_EQ(got.limiter_inserts, want.limiter_inserts);
+  EXPECT_EQ(got.limiter_deletes, want.limiter_deletes);
+  EXPECT_EQ(got.stats.total_inserts, want.stats.total_inserts);
+  EXPECT_EQ(got.stats.priority_updates, want.stats.priority_updates);
+}
+
+// Inserts two linked streams' worth of chunks (2 × steps) and updates the priorities of a few
+// older rows and of a demo row, as a learner would.
+void Work(Table& table, int round, uint32_t steps, std::mt19937& rng) {
+  for (uint32_t env = 0; env < 2; ++env) {
+    const float start = 1000.0f * static_cast<float>(env) + static_cast<float>(round * steps);
+    auto chunk = testing::MakeChunk(3, 2, steps, start, round == 0);
+    chunk.env_index = env;
+    table.Insert(chunk.view(), 10ms);
+  }
+  std::vector<uint64_t> keys = {1};  // a demo row
+  std::vector<float> priorities = {0.25f + static_cast<float>(round)};
+  const TableState now = table.Checkpoint();
+  for (int i = 0; i < 6 && now.storage.next_key > now.storage.oldest_key; ++i) {
+    std::uniform_int_distribution<uint64_t> pick(now.storage.oldest_key, now.storage.next_key - 1);
+    keys.push_back(pick(rng));
+    priorities.push_back(std::uniform_real_distribution<float>(0.1f, 3.0f)(rng));
+  }
+  table.UpdatePriorities(keys, priorities);
+}
+
+size_t JournalFiles(const fs::path& dir) {
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".log";
+  return n;
+}
+
+TEST_F(CheckpointTest, IncrementalCheckpointsWriteOnlyWhatChangedAndReadBackTheTable) {
+  const auto demos = testing::MakeDemos(3, 2, 2, 5);
+  Table table(Options(), &demos);  // capacity 64: the rounds below evict many times over
+  CheckpointStore store(path_);
+  std::mt19937 rng(7);
+  for (int round = 0; round < 30; ++round) {
+    Work(table, round, 5, rng);
+    const CheckpointStore::WriteStats w = store.Write({&table});
+    SCOPED_TRACE("round " + std::to_string(round));
+    EXPECT_EQ(w.full, round == 0);
+    // After the first (full) one, each checkpoint writes the 10 rows inserted since the last.
+    if (round > 0) {
+      EXPECT_EQ(w.rows_written, 10u);
+    }
+    // At most capacity/4 rows per log and logs retire as their rows are evicted.
+    EXPECT_LE(w.journal_files, 6u);
+    EXPECT_EQ(JournalFiles(path_ + ".journal"), w.journal_files);
+    const auto loaded = ReadCheckpoint(path_);
+    ASSERT_EQ(loaded.size(), 1u);
+    ExpectSameState(loaded[0], table.Checkpoint());
+  }
+  EXPECT_GT(table.Stats().chunks_linked, 40u);  // the links set on older rows were journalled
+  EXPECT_GT(table.Stats().evicted, 200u);
+}
+
+TEST_F(CheckpointTest, MoreInsertsThanCapacityBetweenCheckpointsAndARestartedWriter) {
+  const auto demos = testing::MakeDemos(3, 2, 2, 5);
+  Table table(Options(), &demos);
+  std::mt19937 rng(3);
+  {
+    CheckpointStore store(path_);
+    Work(table, 0, 5, rng);
+    store.Write({&table});
+    for (int round = 1; round < 9; ++round) Work(table, round, 8, rng);  // 128 rows > capacity 64
+    const auto w = store.Write({&table});
+    EXPECT_FALSE(w.full);
+    EXPECT_EQ(w.rows_written, 64u);  // what is live, never more than the capacity
+    ExpectSameState(ReadCheckpoint(path_)[0], table.Checkpoint());
+  }
+  // A restarted server: restores, then writes a new generation and deletes the old one.
+  Table restored(Options());
+  restored.Restore(ReadCheckpoint(path_)[0]);
+  CheckpointStore store(path_);
+  const auto w = store.Write({&restored});
+  EXPECT_TRUE(w.full);
+  for (const auto& e : fs::directory_iterator(path_ + ".journal")) {
+    EXPECT_NE(e.path().filename().string().find(".g2."), std::string::npos) << e.path();
+  }
+  Work(restored, 9, 8, rng);
+  EXPECT_FALSE(store.Write({&restored}).full);
+  ExpectSameState(ReadCheckpoint(path_)[0], restored.Checkpoint());
+}
+
+TEST_F(CheckpointTest, ATornRecordAfterTheManifestIsIgnoredAndDamageNamesTheLog) {
+  const auto demos = testing::MakeDemos(3, 2, 2, 5);
+  Table table(Options(), &demos);
+  CheckpointStore store(path_);
+  std::mt19937 rng(5);
+  for (int round = 0; round < 3; ++round) {
+    Work(table, round, 5, rng);
+    store.Write({&table});
+  }
+  const TableState want = table.Checkpoint();
+  fs::path log;
+  for (const auto& e : fs::directory_iterator(path_ + ".journal")) {
+    if (e.path().extension() == ".log") log = e.path();
+  }
+  ASSERT_FALSE(log.empty());
+  {
+    std::ofstream f(log, std::ios::app | std::ios::binary);
+    f << "half a record: a crash during the next checkpoint";
+  }
+  ExpectSameState(ReadCheckpoint(path_)[0], want);
+
+  {
+    std::fstream f(log, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(40);
+    f.write("\x7f", 1);
+  }
+  try {
+    ReadCheckpoint(path_);
+    FAIL() << "a damaged journal was loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kCorrupt) << e.what();
+    EXPECT_NE(std::string(e.what()).find(log.string()), std::string::npos) << e.what();
+  }
+  fs::remove(log);
+  EXPECT_THROW(ReadCheckpoint(path_), Error);
 }
 
 TEST_F(CheckpointTest, RestoreRejectsMismatchedDims) {

@@ -241,19 +241,28 @@ TEST_F(ReplayProcessTest, CheckpointOnSigtermResumeAndCorruption) {
     server->Signal(SIGTERM);
     ASSERT_EQ(server->Wait(20s), 0) << ReadText(dir_ / "resumed.log");
   }
-  // A flipped byte, then a truncated file: exit non-zero with a message naming the file.
-  const std::string good = ReadText(CheckpointPath());
-  ASSERT_GT(good.size(), 1000u);
-  for (int variant = 0; variant < 2; ++variant) {
-    std::string bad = good;
-    if (variant == 0) {
-      bad[bad.size() / 2] ^= 0x5a;
-    } else {
+  // A flipped byte in the manifest, then a truncated and a flipped journal log: exit non-zero
+  // with a message naming the damaged file.
+  fs::path journal;
+  for (const auto& e : fs::directory_iterator(CheckpointPath().string() + ".journal")) {
+    if (e.path().extension() == ".log") journal = e.path();
+  }
+  ASSERT_FALSE(journal.empty());
+  const std::string good_manifest = ReadText(CheckpointPath());
+  const std::string good_journal = ReadText(journal);
+  ASSERT_GT(good_journal.size(), 10000u);  // the 300 agent rows are in the journal
+  for (int variant = 0; variant < 3; ++variant) {
+    const fs::path damaged = variant == 0 ? CheckpointPath() : journal;
+    std::string bad = variant == 0 ? good_manifest : good_journal;
+    if (variant == 1) {
       bad.resize(bad.size() - 100);
+    } else {
+      bad[bad.size() / 2] ^= 0x5a;
     }
-    {
-      std::ofstream out(CheckpointPath(), std::ios::binary | std::ios::trunc);
-      out << bad;
+    for (const auto& [file, text] :
+         {std::pair{CheckpointPath(), good_manifest}, std::pair{journal, good_journal}}) {
+      std::ofstream out(file, std::ios::binary | std::ios::trunc);
+      out << (file == damaged ? bad : text);
     }
     const std::string log = "corrupt" + std::to_string(variant) + ".log";
     auto server = StartServer(config, true, log);
@@ -261,8 +270,8 @@ TEST_F(ReplayProcessTest, CheckpointOnSigtermResumeAndCorruption) {
     ASSERT_TRUE(code.has_value()) << "server kept running on a corrupted checkpoint";
     EXPECT_NE(*code, 0);
     const std::string text = ReadText(dir_ / log);
-    EXPECT_NE(text.find(CheckpointPath().string()), std::string::npos) << text;
-    EXPECT_NE(text.find("replay checkpoint"), std::string::npos) << text;
+    EXPECT_NE(text.find(damaged.string()), std::string::npos) << text;
+    EXPECT_NE(text.find("checkpoint"), std::string::npos) << text;
     EXPECT_EQ(text.find("serving run"), std::string::npos) << "served from a corrupt file";
   }
 }

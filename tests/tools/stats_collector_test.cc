@@ -36,6 +36,18 @@ TEST(RestartSafeCountsTest, KeepsTheLastCountOfAFinishedIncarnation) {
   EXPECT_EQ(c.Total("actor-9"), 0u);
 }
 
+TEST(RestartSafeCountsTest, ASenderThatReportsTotalsReplacesInsteadOfAdding) {
+  RestartSafeCounts c;
+  c.Update("actor-0", 100, 25372);
+  // Restarted with --counters --resume: it goes on from its own earlier count.
+  c.Update("actor-0", 200, 25400, /*total=*/true);
+  EXPECT_EQ(c.Total("actor-0"), 25400u);
+  c.Update("actor-0", 200, 26000, true);
+  EXPECT_EQ(c.Total("actor-0"), 26000u);
+  c.Update("actor-0", 300, 100);  // restarted without them: counts from 0, added again
+  EXPECT_EQ(c.Total("actor-0"), 26100u);
+}
+
 // Waits until the collector's row satisfies pred (the samples travel over DDS).
 template <typename Pred>
 MonitorRow PollUntil(StatsCollector& collector, Pred pred) {
