@@ -4,18 +4,19 @@
 //   apprentice-ctl --run NAME snapshot --out FILE   save the newest policy weights of the run
 //   apprentice-ctl provenance --config F [--set k=v ...] [--command "..."] --out FILE
 //                                                   build, host, BLAS, libraries, resolved config
+// With --secure DIR it joins a secure run as the operator identity (the only one allowed to
+// publish Control).
 // The options of the main command may come before or after the subcommand.
 // Exit codes: 0 delivered (or saved, or written), 1 no process of the run answered in time (or
 // the file cannot be written), 2 usage or config error.
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <optional>
 #include <thread>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "core/common/error.h"
 #include "core/common/signals.h"
@@ -104,6 +105,9 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "seconds to wait for the run's processes")
       ->check(CLI::NonNegativeNumber);
 
+  runtime::CommonOptions security;  // --secure and --identity (default identity: operator)
+  runtime::AddSecurityOptions(app, security);
+
   std::vector<CLI::App*> controls;
   for (const char* name : {"stop", "pause", "resume", "checkpoint"})
     controls.push_back(
@@ -129,7 +133,7 @@ int main(int argc, char** argv) {
   provenance->add_option("--out", provenance_out, "the JSON file to write")->required();
 
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
-  return runtime::RunGuarded("ctl", runtime::CommonOptions{}, [&] {
+  return runtime::RunGuarded("ctl", security, [&] {
     if (*provenance) {
       runtime::ProvenanceInput input{config_options.config_path, config_options.overrides,
                                      runtime::LoadConfig(config_options), command_line};

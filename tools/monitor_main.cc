@@ -4,12 +4,11 @@
 // Exit codes: 0 ok, 1 runtime failure, 2 usage or bad input file.
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
-
-#include <CLI/CLI.hpp>
 
 #include "core/common/error.h"
 #include "core/common/signals.h"
@@ -31,10 +30,11 @@ void PrintLive(const tools::MonitorRow& r, const std::string& run, bool refresh)
   std::printf("  learner updates %-10llu %9.1f updates/s   policy v%llu\n",
               static_cast<unsigned long long>(r.learner_updates), r.updates_per_s,
               static_cast<unsigned long long>(r.policy_version));
-  std::printf("  losses critic %.4g actor %.4g   mean Q %.4g\n", r.critic_loss, r.actor_loss, r.mean_q);
+  std::printf("  losses critic %.4g actor %.4g   mean Q %.4g\n", r.critic_loss, r.actor_loss,
+              r.mean_q);
   std::printf("  replay size %llu (demos %llu)   %.0f samples/s\n",
-              static_cast<unsigned long long>(r.replay_size), static_cast<unsigned long long>(r.demo_count),
-              r.replay_samples_per_s);
+              static_cast<unsigned long long>(r.replay_size),
+              static_cast<unsigned long long>(r.demo_count), r.replay_samples_per_s);
   std::printf("  return train %.2f (sparse %.2f)   eval %.2f over %llu episodes (success %.0f%%)\n",
               r.train_return, r.train_sparse_return, r.eval_return,
               static_cast<unsigned long long>(r.eval_episodes), 100 * r.eval_success);
@@ -64,12 +64,14 @@ int Plot(const std::vector<std::string>& csvs, std::vector<std::string> labels,
   plot::Panel by_time{title + " vs wall clock", "wall time (s)", "return", {}};
   for (size_t i = 0; i < csvs.size(); ++i) {
     const auto cols = tools::ReadCsvColumns(csvs[i]);
-    const std::string label = i < labels.size() ? labels[i] : std::filesystem::path(csvs[i]).stem().string();
+    const std::string label =
+        i < labels.size() ? labels[i] : std::filesystem::path(csvs[i]).stem().string();
     for (const auto& y : ys) {
       auto it = cols.find(y);
       if (it == cols.end()) throw Error(ErrorCode::kDataFile, csvs[i] + ": no column '" + y + "'");
       for (const char* x : {"env_steps", "wall_s"})
-        if (!cols.count(x)) throw Error(ErrorCode::kDataFile, csvs[i] + ": no column '" + std::string(x) + "'");
+        if (!cols.count(x))
+          throw Error(ErrorCode::kDataFile, csvs[i] + ": no column '" + std::string(x) + "'");
       const std::string name = ys.size() > 1 ? label + " " + y : label;
       by_steps.series.push_back({name, cols.at("env_steps"), it->second});
       by_time.series.push_back({name, cols.at("wall_s"), it->second});
@@ -97,6 +99,8 @@ int main(int argc, char** argv) {
   app.add_option("--rows", rows, "stop after this many readings (0: no limit)");
   app.add_option("--period", period_s, "seconds between readings")->check(CLI::PositiveNumber);
   app.add_flag("--plain", plain, "one line per reading instead of a screen refreshed in place");
+  runtime::CommonOptions security;  // --secure and --identity (default identity: operator)
+  runtime::AddSecurityOptions(app, security);
 
   auto* plot_cmd = app.add_subcommand("plot", "learning curves from monitor CSV files as a PNG");
   std::vector<std::string> plot_csvs, plot_labels, plot_ys{"eval_return"};
@@ -108,7 +112,7 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--title", plot_title, "panel title");
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
 
-  return runtime::RunGuarded("monitor", runtime::CommonOptions{}, [&] {
+  return runtime::RunGuarded("monitor", security, [&] {
     if (*plot_cmd) return Plot(plot_csvs, plot_labels, plot_ys, plot_out, plot_title);
 
     dds::Node node({domain, run, "monitor-" + std::to_string(getpid())});

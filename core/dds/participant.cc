@@ -1,10 +1,12 @@
 #include "core/dds/participant.h"
 
 #include <cstdlib>
+#include <optional>
 #include <utility>
 
 #include "core/dds/dds_error.h"
 #include "core/dds/loopback_profile.h"
+#include "core/dds/security.h"
 
 namespace apprentice::dds {
 
@@ -33,8 +35,19 @@ Participant::Participant(uint32_t domain_id, const std::string& domain_config)
       CheckDds(domain, "creating DDS domain " + std::to_string(domain_id));
     }
   }
-  handle_ = CheckDds(dds_create_participant(domain_id, nullptr, nullptr),
-                     "creating DDS participant on domain " + std::to_string(domain_id));
+  dds_qos_t* qos = nullptr;
+  const std::optional<SecurityIdentity> security = CurrentSecurity();
+  if (security) {
+    qos = dds_create_qos();
+    AddSecurityProperties(qos, *security);
+  }
+  const dds_entity_t handle = dds_create_participant(domain_id, qos, nullptr);
+  if (qos != nullptr) dds_delete_qos(qos);
+  handle_ =
+      CheckDds(handle, "creating DDS participant on domain " + std::to_string(domain_id) +
+                           (security ? " with DDS Security identity '" + security->role + "' of " +
+                                           security->dir + " (Cyclone's log says why)"
+                                     : std::string()));
 }
 
 Participant::~Participant() {

@@ -1,15 +1,15 @@
 #include "core/runtime/process_main.h"
 
 #include <dlfcn.h>
+#include <spdlog/spdlog.h>
 
 #include <cstdlib>
 #include <iostream>
 
-#include <spdlog/spdlog.h>
-
 #include "core/common/error.h"
 #include "core/common/logging.h"
 #include "core/common/signals.h"
+#include "core/dds/security.h"
 #include "core/runtime/config_check.h"
 #include "core/runtime/float_environment.h"
 #include "core/runtime/run_config_channel.h"
@@ -49,14 +49,28 @@ int BlasThreadsFor(int threads) {
   return 1;
 }
 
-int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body) {
+namespace {
+// The DDS Security identity of a process role: the operator tools share one.
+std::string IdentityOfRole(const std::string& role) {
+  if (role == "ctl" || role == "monitor") return "operator";
+  for (const char* r : dds::kSecurityRoles)
+    if (role == r) return role;
+  return "";
+}
+}  // namespace
+
+int RunGuarded(const std::string& role, const CommonOptions& common,
+               const std::function<int()>& body) {
   try {
+    dds::SetSecurity(common.secure_dir, common.identity);
+    dds::SetDefaultIdentity(IdentityOfRole(role));
     FlushDenormals();
     InitLogging(role, common.log_level);
     InstallTerminationHandlers();
     TerminateWithParent();
     const int blas = LimitBlasThreads(BlasThreadsFor(common.blas_threads));
-    spdlog::debug("BLAS threads: {}", blas > 0 ? std::to_string(blas) : "not OpenBLAS, left as they are");
+    spdlog::debug("BLAS threads: {}",
+                  blas > 0 ? std::to_string(blas) : "not OpenBLAS, left as they are");
     return body();
   } catch (const Error& e) {
     spdlog::error("{}", e.what());
@@ -75,7 +89,8 @@ void CheckProcessConfig(const Config& config, const ConfigReaders& readers) {
 
 std::optional<int> AnswerConfigQuery(const CommonOptions& common, const ConfigReaders& readers) {
   if (!common.plan && !common.describe_config) return std::nullopt;
-  if (common.config_path.empty()) throw Error(ErrorCode::kConfig, "--plan and --describe-config need --config FILE");
+  if (common.config_path.empty())
+    throw Error(ErrorCode::kConfig, "--plan and --describe-config need --config FILE");
   const Config config = LoadConfig(common);
   if (common.describe_config) {
     readers.read(config);
@@ -97,13 +112,15 @@ JoinedRun JoinRun(const CommonOptions& common, const std::string& role,
     return run;
   }
   if (common.run_name.empty())
-    throw Error(ErrorCode::kConfig, "the " + role + " needs --config FILE, or --run NAME to read the run config topic");
+    throw Error(ErrorCode::kConfig,
+                "the " + role + " needs --config FILE, or --run NAME to read the run config topic");
   run.node = std::make_unique<dds::Node>(
       dds::NodeOptions{common.domain.value_or(0), common.run_name, SenderId(common, role)});
   spdlog::info("waiting up to {:.0f} s for the run config of '{}'", config_timeout.count() / 1000.0,
                common.run_name);
   std::optional<Config> received = WaitForRunConfig(*run.node, config_timeout);
-  if (!received) throw Error(ErrorCode::kTimeout, "no run config for run '" + common.run_name + "' arrived");
+  if (!received)
+    throw Error(ErrorCode::kTimeout, "no run config for run '" + common.run_name + "' arrived");
   run.config = std::move(*received);
   ApplyCommandLine(common, run.config);
   return run;

@@ -3,14 +3,13 @@
 // from a config file or from the run config topic.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "core/common/config.h"
 #include "core/dds/node.h"
@@ -33,12 +32,14 @@ int LimitBlasThreads(int threads);
 // threads > 0, else $OPENBLAS_NUM_THREADS when set, else 1.
 int BlasThreadsFor(int threads);
 
-// Flushes denormals (float_environment.h: in this thread and the BLAS workers), starts logging
-// as `role` at common.log_level, installs the SIGINT/SIGTERM handlers, limits BLAS threads
-// (common.blas_threads, see LimitBlasThreads), runs body and returns its exit code. What body
-// throws is logged and mapped: apprentice::Error to ExitCodeFor (2 for config, usage and
-// data-file errors), anything else to 1.
-int RunGuarded(const std::string& role, const CommonOptions& common, const std::function<int()>& body);
+// Applies the security options (--secure, --identity; the default identity is the role's, the
+// operator's for "ctl" and "monitor"), flushes denormals (float_environment.h: in this thread and
+// the BLAS workers), starts logging as `role` at common.log_level, installs the SIGINT/SIGTERM
+// handlers, limits BLAS threads (common.blas_threads, see LimitBlasThreads), runs body and returns
+// its exit code. What body throws is logged and mapped: apprentice::Error to ExitCodeFor (2 for
+// config, usage and data-file errors), anything else to 1.
+int RunGuarded(const std::string& role, const CommonOptions& common,
+               const std::function<int()>& body);
 
 // A process's settings readers (everything it reads from the config at start) and the
 // sections it owns: CheckProcessConfig runs the readers and rejects every unread field of those

@@ -6,6 +6,16 @@
 
 namespace apprentice::runtime {
 
+void AddSecurityOptions(CLI::App& app, CommonOptions& options) {
+  app.add_option(
+      "--secure", options.secure_dir,
+      "DDS Security with the run's certificates in DIR (scripts/make_certs.sh RUN_DIR makes "
+      "RUN_DIR/certs; default: $APPRENTICE_DDS_SECURITY, else off)");
+  app.add_option("--identity", options.identity,
+                 "with --secure: the role whose certificate this process presents (default: "
+                 "$APPRENTICE_DDS_IDENTITY, else this process's role)");
+}
+
 void AddCommonOptions(CLI::App& app, CommonOptions& options) {
   app.add_option("-c,--config", options.config_path, "experiment config (YAML)");
   app.add_option("-s,--set", options.overrides, "override a config field: key=value (repeatable)");
@@ -14,7 +24,8 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
   app.add_option("--id", options.id, "this process's id within the run (default: role-pid)");
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn or error");
   app.add_option("--blas-threads", options.blas_threads,
-                 "OpenBLAS threads (default: $OPENBLAS_NUM_THREADS, else 1: the run's processes share the cores)")
+                 "OpenBLAS threads (default: $OPENBLAS_NUM_THREADS, else 1: the run's processes "
+                 "share the cores)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--plan", options.plan,
                "check the config with every settings reader of this process (unknown or misspelt "
@@ -24,6 +35,7 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
                "instead of exit 2");
   app.add_flag("--describe-config", options.describe_config,
                "print the config keys this process reads (type, default, range, meaning) and exit");
+  AddSecurityOptions(app, options);
 }
 
 void ApplyCommandLine(const CommonOptions& options, Config& config) {
@@ -42,14 +54,17 @@ Config LoadConfig(const CommonOptions& options) {
 std::string RunName(const Config& config) {
   const auto name = config.Get<std::string>("run.name");
   if (name.empty() || name.size() > 63)
-    throw Error(ErrorCode::kConfig, config.source() + ": field 'run.name': must have 1 to 63 characters");
+    throw Error(ErrorCode::kConfig,
+                config.source() + ": field 'run.name': must have 1 to 63 characters");
   return name;
 }
 
 uint32_t DomainId(const Config& config) {
   const int domain = config.Get<int>("dds.domain", 0);
   if (domain < 0 || domain > 231)
-    throw Error(ErrorCode::kConfig, config.source() + ": field 'dds.domain': must be in [0, 231] (a run also uses domain + 1)");
+    throw Error(
+        ErrorCode::kConfig,
+        config.source() + ": field 'dds.domain': must be in [0, 231] (a run also uses domain + 1)");
   return static_cast<uint32_t>(domain);
 }
 

@@ -1,12 +1,11 @@
 // Command-line options every apprentice process shares, and how they become a Config.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "core/common/config.h"
 
@@ -30,11 +29,17 @@ struct CommonOptions {
   // With --resume: a missing (or unreadable) checkpoint starts this process fresh with a warning
   // instead of exit 2 (core/runtime/resume.h).
   bool allow_fresh = false;
+  // --secure DIR / --identity ROLE: DDS Security with the run's certificates (core/dds/security.h);
+  // empty: $APPRENTICE_DDS_SECURITY / $APPRENTICE_DDS_IDENTITY, else off / the process's role.
+  std::string secure_dir;
+  std::string identity;
 };
 
-// Adds --config, --set, --run, --domain, --id, --log-level, --blas-threads, --plan and
-// --describe-config to app.
+// Adds --config, --set, --run, --domain, --id, --log-level, --blas-threads, --plan,
+// --describe-config and the security options to app.
 void AddCommonOptions(CLI::App& app, CommonOptions& options);
+// Adds --secure and --identity only (for the tools that take no config).
+void AddSecurityOptions(CLI::App& app, CommonOptions& options);
 
 // The config file with overrides and --run/--domain applied. Throws Error(kConfig).
 Config LoadConfig(const CommonOptions& options);

@@ -13,3 +13,10 @@ add_dependencies(dds_two_process_test dds_peer)
 if(APPRENTICE_BUILD_BENCHMARKS)
   apprentice_executable(dds_throughput SOURCES dds_throughput.cc DEPS apprentice_dds CLI11::CLI11)
 endif()
+
+# DDS Security: a run's certificates (scripts/make_certs.sh) enforce who may publish and read.
+apprentice_executable(security_peer SOURCES security_peer.cc DEPS apprentice_dds)
+add_test(NAME dds_security_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds_security_test PROPERTIES TIMEOUT 120 LABELS integration
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
