@@ -21,7 +21,12 @@
 #   --resume DIR           continue runs/<name> from its checkpoints (a missing one is an error)
 #   --allow-fresh ROLE     with --resume: start ROLE (replay, learner, discriminator) fresh when its
 #                          checkpoint is missing (repeatable)
-#   --hosts FILE           also start actors on remote hosts over ssh (deploy/README.md)
+#   --hosts FILE           also start actors on remote hosts over ssh (deploy/README.md); implies --secure
+#   --secure               DDS Security: make (or reuse) the run's certificates in <run dir>/certs
+#                          (scripts/make_certs.sh) and start every process with its role's identity;
+#                          the default with --hosts
+#   --insecure             no DDS Security, also with --hosts (every participant on the DDS domain
+#                          and partition is trusted: README "Security")
 #   --quiet                no live progress lines
 #   --no-setup             skip scripts/setup.sh (the build must exist)
 # Exit codes: 0 finished (budget reached or Ctrl-C, after a clean stop); 1 a component failed
@@ -34,7 +39,7 @@ DEFAULT_CONFIG=configs/default.yaml
 launch_command=$(printf '%q ' "$0" "$@")  # as typed, for provenance.json
 
 usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; }
-config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1
+config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1 secure=""
 overrides=() allow_fresh=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -51,6 +56,8 @@ while [ $# -gt 0 ]; do
         *) echo "launch_cluster.sh: --allow-fresh takes replay, learner or discriminator, not '$2'" >&2; exit 2 ;; esac
       shift 2 ;;
     --hosts) hosts=$2; shift 2 ;;
+    --secure) secure=1; shift ;;
+    --insecure) secure=0; shift ;;
     --quiet) quiet=1; shift ;;
     --no-setup) setup=0; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -59,6 +66,8 @@ while [ $# -gt 0 ]; do
 done
 [[ "$actors_per_core" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --actors-per-core must be a positive integer" >&2; exit 2; }
 [[ "$cores" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --cores must be a positive integer" >&2; exit 2; }
+# A run that leaves this machine is secure unless told otherwise.
+[ -n "$secure" ] || { [ -n "$hosts" ] && secure=1 || secure=0; }
 
 if [ "$setup" = 1 ]; then
   scripts/setup.sh || { echo "launch_cluster.sh: setup failed" >&2; exit 1; }
@@ -122,6 +131,17 @@ else
   config=$run_dir/config.yaml
 fi
 mkdir -p "$run_dir/logs" "$run_dir/checkpoints"
+if [ "$secure" = 1 ]; then
+  # Every process (this script's apprentice-ctl and monitor too) finds the certificates here and
+  # presents its own role's identity (core/dds/security.h); a resumed run reuses them.
+  scripts/make_certs.sh "$run_dir" >"$run_dir/logs/make_certs.log" 2>&1 || {
+    echo "launch_cluster.sh: cannot make the run's certificates:" >&2; cat "$run_dir/logs/make_certs.log" >&2; exit 1; }
+  APPRENTICE_DDS_SECURITY=$(cd "$run_dir" && pwd)/certs
+  export APPRENTICE_DDS_SECURITY
+  unset APPRENTICE_DDS_IDENTITY
+else
+  unset APPRENTICE_DDS_SECURITY APPRENTICE_DDS_IDENTITY
+fi
 mv "$plan_log" "$run_dir/logs/plan.log"
 common=(--config "$config" --set "run.name=$name" --set "run.dir=$run_dir")
 for o in "${overrides[@]}"; do common+=(--set "$o"); done
@@ -180,6 +200,7 @@ trap 'interrupted=1' INT TERM
 trap 'for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done' EXIT
 
 echo "apprentice: run '$name' ($algorithm) in $run_dir, $((actors_per_core * cores)) actors on $cores cores"
+[ "$secure" = 1 ] && echo "apprentice: DDS Security on: identities, permissions and encryption from $APPRENTICE_DDS_SECURITY"
 # How each role starts; a supervised restart passes "--resume --allow-fresh" so it continues from
 # its own checkpoint (or starts fresh when it died before writing one).
 start_role() {  # key [resume flags...]
@@ -218,10 +239,20 @@ if [ -n "$hosts" ]; then
   # Remote actors need only the run name: they read the config from the run config topic.
   while read -r host per_core host_cores dir; do
     [[ -z "$host" || "$host" == \#* ]] && continue
+    remote_security=""
+    if [ "$secure" = 1 ]; then
+      # An actor host gets the actor's identity and the public run material only, never the CA
+      # key or another role's key (deploy/README.md).
+      remote_certs="${dir:-$ROOT}/runs/$name/certs"
+      ssh "$host" "mkdir -p '$remote_certs' && chmod 700 '$remote_certs'" </dev/null &&
+        scp -q -p "$APPRENTICE_DDS_SECURITY"/{ca.pem,governance.p7s,permissions.p7s,actor.pem,actor.key} "$host:$remote_certs/" </dev/null || {
+        echo "launch_cluster.sh: cannot copy the actor's certificates to $host:$remote_certs" >&2; stop_all; exit 1; }
+      remote_security="APPRENTICE_DDS_SECURITY='$remote_certs' APPRENTICE_DDS_IDENTITY=actor "
+    fi
     for ((c = 0; c < host_cores; c++)); do
       for ((a = 0; a < per_core; a++)); do
         start "remote-$host-$c-$a" "actor on $host" "$run_dir/logs/actor-$host-$c-$a.log" \
-          ssh "$host" "cd '${dir:-$ROOT}' && CYCLONEDDS_URI='${REMOTE_CYCLONEDDS_URI:-$CYCLONEDDS_URI}' exec build/bin/apprentice-actor --run '$name' --cpu $c --id actor-$host-$c-$a"
+          ssh "$host" "cd '${dir:-$ROOT}' && ${remote_security}CYCLONEDDS_URI='${REMOTE_CYCLONEDDS_URI:-$CYCLONEDDS_URI}' exec build/bin/apprentice-actor --run '$name' --cpu $c --id actor-$host-$c-$a"
       done
     done
   done <"$hosts"

@@ -22,6 +22,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   iproute2 procps python3
+  openssl  # scripts/make_certs.sh: DDS Security certificates (--secure, dds_security_test)
   clang-format  # scripts/check_format.sh
 )
 bench_packages=(python3-torch python3-numpy)

@@ -14,6 +14,7 @@ source "$src/tests/common/expect.sh"
 for b in apprentice-actor apprentice-learner apprentice-replay-server apprentice-discriminator; do
   expect 0 "$b --help" "$bin/$b" --help
   grep -q -- "--config" "$out" || fail "$b --help does not list --config"
+  grep -q -- "--secure" "$out" || fail "$b --help does not list --secure"
   expect 2 "$b with an unknown option" "$bin/$b" --no-such-option
   expect 2 "$b with a non-numeric --domain" "$bin/$b" --domain many
 done

@@ -9,6 +9,7 @@
 // reliable keep-all stream QoS (as ddsperf -k all). As ddsperf by default, the chunk publisher
 // uses write batching (--no-batch: without) and the subscriber takes on Cyclone's receive thread
 // with Reader::Listen (--waitset: Wait/Take on its own thread).
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -17,10 +18,9 @@
 #include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
+#include "core/dds/security.h"
 #include "core/dds/writer.h"
 #include "tests/dds/sample_builders.h"
 
@@ -30,24 +30,31 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr const char* kChunkTopic = "apprentice_bench_chunks";
-constexpr const char* kWeightsTopic = "apprentice_bench_weights";
+// Topics of their own, except with DDS Security on (bench.sh dds --secure): then the production
+// names, which the run's permissions grant and its governance encrypts.
+const char* ChunkTopic() {
+  return CurrentSecurity() ? TopicTraits<TrajectoryChunk>::kName : "apprentice_bench_chunks";
+}
+const char* WeightsTopic() {
+  return CurrentSecurity() ? TopicTraits<PolicyWeights>::kName : "apprentice_bench_weights";
+}
 
 // A Hopper chunk of 64 steps: ~4.2 KiB serialized.
 size_t ChunkBytes(const TrajectoryChunk& c) {
   return 4 * (c.observations._length + c.actions._length + c.rewards._length +
               c.dense_rewards._length + c.boundary_next_observations._length +
-              c.boundary_steps._length) + c.step_flags._length + 200;
+              c.boundary_steps._length) +
+         c.step_flags._length + 200;
 }
 
-int Publish(Node& node, const std::string& kind, double seconds, const QosOptions& qos,
-            bool batch, int flush_every) {
+int Publish(Node& node, const std::string& kind, double seconds, const QosOptions& qos, bool batch,
+            int flush_every) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
   uint64_t sent = 0;
   if (kind == "chunk") {
     QosOptions chunk_qos = qos;
     chunk_qos.write_batching = batch;
-    Writer<TrajectoryChunk> w(node, kChunkTopic, TopicKind::kStream, chunk_qos);
+    Writer<TrajectoryChunk> w(node, ChunkTopic(), TopicKind::kStream, chunk_qos);
     if (!w.WaitForReaders(1, std::chrono::seconds(10))) return 1;
     testing::ChunkBuilder b;
     b.steps = 64;
@@ -60,7 +67,7 @@ int Publish(Node& node, const std::string& kind, double seconds, const QosOption
     }
     w.Flush();
   } else {
-    Writer<PolicyWeights> w(node, kWeightsTopic, TopicKind::kStream, qos);
+    Writer<PolicyWeights> w(node, WeightsTopic(), TopicKind::kStream, qos);
     if (!w.WaitForReaders(1, std::chrono::seconds(10))) return 1;
     testing::WeightsBuilder b;
     auto& weights = b.Build(1, 76800);  // 300 KiB of parameters
@@ -149,7 +156,8 @@ int Subscribe(Node& node, const char* topic, double seconds, size_t (*bytes)(con
     mb_rates.push_back(static_cast<double>(nbytes - tick_bytes) / 1e6 / part);
   }
   std::string per_second;
-  for (double k : rates) per_second += (per_second.empty() ? "" : ",") + std::to_string(static_cast<long>(k));
+  for (double k : rates)
+    per_second += (per_second.empty() ? "" : ",") + std::to_string(static_cast<long>(k));
   std::fprintf(stderr, "sub: per-second rates %s\n", per_second.c_str());
   if (rates.size() >= 3) {
     rates = std::vector<double>(rates.begin() + 1, rates.end() - 1);
@@ -192,8 +200,9 @@ int main(int argc, char** argv) {
   try {
     Node node({0, run, role});
     if (role == "pub") return Publish(node, kind, seconds, qos, batch, flush_every);
-    if (kind == "chunk") return Subscribe<TrajectoryChunk>(node, kChunkTopic, seconds, ChunkBytes, qos, listen);
-    return Subscribe<PolicyWeights>(node, kWeightsTopic, seconds, WeightsBytes, qos, listen);
+    if (kind == "chunk")
+      return Subscribe<TrajectoryChunk>(node, ChunkTopic(), seconds, ChunkBytes, qos, listen);
+    return Subscribe<PolicyWeights>(node, WeightsTopic(), seconds, WeightsBytes, qos, listen);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_throughput: %s\n", e.what());
     return 1;

@@ -23,6 +23,11 @@ source "$src/tests/common/expect.sh"
 peer=$bin/security_peer
 run=security-test-$$
 
+for tool in apprentice-ctl apprentice-monitor; do
+  expect 0 "$tool --help" "$bin/$tool" --help
+  says "--secure"
+  says "--identity"
+done
 expect 0 "make_certs.sh" "$src/scripts/make_certs.sh" "$tmp/run"
 expect 0 "make_certs.sh again (reuses)" "$src/scripts/make_certs.sh" "$tmp/run"
 says "reusing"
