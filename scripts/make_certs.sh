@@ -19,8 +19,10 @@
 #                  only the data topics it consumes.
 # Governance (governance.xml): unauthenticated participants are ignored; discovery and
 # liveliness are encrypted; the payloads of weights, chunks, sample requests/replies and priority
-# updates are encrypted, every other payload is signed (so no sample can be forged or altered on
-# the wire). Which file goes to which host: deploy/README.md.
+# updates are encrypted, every other payload is signed, so no sample can be forged or altered on
+# the wire; weights, Control and the run config also carry receiver-specific MACs (origin
+# authentication), so not even a role that reads them can forge them. Which file goes to which
+# host: deploy/README.md.
 # Exit codes: 0 ok, 1 openssl failed, 2 usage.
 set -euo pipefail
 
@@ -107,9 +109,13 @@ $(domains_xml "      ")
       <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
 EOF
-    for t in "$weights" "$disc_weights" "$chunks" "$request" "$reply" "$priority" "*"; do
-      kind=ENCRYPT
-      [ "$t" = "*" ] && kind=SIGN  # control, run config, stats, episodes: signed, not secret
+    # Per topic: the payload ENCRYPT (secret) or SIGN; the submessages (DATA, heartbeats,
+    # acknowledgements) SIGN_WITH_ORIGIN_AUTHENTICATION where the readers include roles that must
+    # not be able to forge the writer (an actor reads weights and Control, so it knows their
+    # writers' keys; receiver-specific MACs keep it from forging them for the other readers), NONE
+    # on the bulk topics whose readers are all trusted roles: the payload's AES-GCM tag already
+    # stops forgery from outside, and a submessage MAC on every chunk halves the chunk rate.
+    while read -r t kind meta; do
       cat <<EOF
         <topic_rule>
           <topic_expression>$t</topic_expression>
@@ -117,11 +123,21 @@ EOF
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <metadata_protection_kind>$meta</metadata_protection_kind>
           <data_protection_kind>$kind</data_protection_kind>
         </topic_rule>
 EOF
-    done
+    done <<EOF
+$weights ENCRYPT SIGN_WITH_ORIGIN_AUTHENTICATION
+$disc_weights ENCRYPT SIGN_WITH_ORIGIN_AUTHENTICATION
+$control SIGN SIGN_WITH_ORIGIN_AUTHENTICATION
+$run_config SIGN SIGN_WITH_ORIGIN_AUTHENTICATION
+$chunks ENCRYPT NONE
+$request ENCRYPT NONE
+$reply ENCRYPT NONE
+$priority ENCRYPT NONE
+* SIGN SIGN
+EOF
     cat <<EOF
       </topic_access_rules>
     </domain_rule>

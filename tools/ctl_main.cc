@@ -66,13 +66,25 @@ int Snapshot(dds::Node& node, const std::string& run, std::chrono::milliseconds 
 
 int SendControl(dds::Node& node, const std::string& run, std::chrono::milliseconds timeout,
                 const std::string& command, const std::string& target) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   dds::Writer<dds::Control> writer(node);
   if (!writer.WaitForReaders(1, timeout)) {
     spdlog::error("no process of run '{}' is listening", run);
     return 1;
   }
-  // Give the other readers of the run a moment to match too.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Give the other readers of the run a moment to match too: until none has come for 300 ms.
+  // Why not a fixed pause: under DDS Security every match waits for an authentication handshake
+  // with that process, so on a loaded host the readers match one by one over seconds.
+  int matched = writer.MatchedReaders();
+  auto last_match = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - last_match < std::chrono::milliseconds(300) &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (const int now_matched = writer.MatchedReaders(); now_matched != matched) {
+      matched = now_matched;
+      last_match = std::chrono::steady_clock::now();
+    }
+  }
   dds::Control c{};
   c.command = command == "stop"     ? apprentice_msg_CONTROL_STOP
               : command == "pause"  ? apprentice_msg_CONTROL_PAUSE
