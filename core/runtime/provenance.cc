@@ -1,10 +1,17 @@
 #include "core/runtime/provenance.h"
 
+#include <dds/version.h>
 #include <dlfcn.h>
+#include <fmt/core.h>
+#include <hdf5.h>
+#include <mujoco/mujoco.h>
 #include <sched.h>
+#include <spdlog/version.h>
 #include <sys/utsname.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
+#include <Eigen/Core>
 #include <charconv>
 #include <chrono>
 #include <climits>
@@ -13,17 +20,9 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
-#include <regex>
-
-#include <Eigen/Core>
-#include <dds/version.h>
-#include <fmt/core.h>
-#include <hdf5.h>
-#include <mujoco/mujoco.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/core/version.hpp>
-#include <spdlog/version.h>
-#include <yaml-cpp/yaml.h>
+#include <regex>
 
 #include "core/common/checksummed_file.h"
 #include "core/runtime/version.h"
@@ -141,8 +140,9 @@ Json LibraryVersions() {
 // The variables that change what a run does or where its traffic goes.
 Json Environment() {
   Json env = Json::object();
-  for (const char* name : {"CYCLONEDDS_URI", "OPENBLAS_NUM_THREADS", "OPENBLAS_CORETYPE",
-                           "OMP_NUM_THREADS", "LD_LIBRARY_PATH", "MUJOCO_GL"})
+  for (const char* name : {"CYCLONEDDS_URI", "APPRENTICE_DDS_SECURITY", "APPRENTICE_DDS_IDENTITY",
+                           "OPENBLAS_NUM_THREADS", "OPENBLAS_CORETYPE", "OMP_NUM_THREADS",
+                           "LD_LIBRARY_PATH", "MUJOCO_GL"})
     if (const char* value = std::getenv(name)) env[name] = value;
   return env;
 }
