@@ -4,18 +4,19 @@
 //   apprentice-ctl --run NAME snapshot --out FILE   save the newest policy weights of the run
 //   apprentice-ctl provenance --config F [--set k=v ...] [--command "..."] --out FILE
 //                                                   build, host, BLAS, libraries, resolved config
+// With --secure DIR it joins a secure run as the operator identity (the only one allowed to
+// publish Control).
 // The options of the main command may come before or after the subcommand.
 // Exit codes: 0 delivered (or saved, or written), 1 no process of the run answered in time (or
 // the file cannot be written), 2 usage or config error.
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <optional>
 #include <thread>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "core/common/error.h"
 #include "core/common/signals.h"
@@ -65,13 +66,25 @@ int Snapshot(dds::Node& node, const std::string& run, std::chrono::milliseconds 
 
 int SendControl(dds::Node& node, const std::string& run, std::chrono::milliseconds timeout,
                 const std::string& command, const std::string& target) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   dds::Writer<dds::Control> writer(node);
   if (!writer.WaitForReaders(1, timeout)) {
     spdlog::error("no process of run '{}' is listening", run);
     return 1;
   }
-  // Give the other readers of the run a moment to match too.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Give the other readers of the run a moment to match too: until none has come for 300 ms.
+  // Why not a fixed pause: under DDS Security every match waits for an authentication handshake
+  // with that process, so on a loaded host the readers match one by one over seconds.
+  int matched = writer.MatchedReaders();
+  auto last_match = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - last_match < std::chrono::milliseconds(300) &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (const int now_matched = writer.MatchedReaders(); now_matched != matched) {
+      matched = now_matched;
+      last_match = std::chrono::steady_clock::now();
+    }
+  }
   dds::Control c{};
   c.command = command == "stop"     ? apprentice_msg_CONTROL_STOP
               : command == "pause"  ? apprentice_msg_CONTROL_PAUSE
@@ -104,6 +117,9 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "seconds to wait for the run's processes")
       ->check(CLI::NonNegativeNumber);
 
+  runtime::CommonOptions security;  // --secure and --identity (default identity: operator)
+  runtime::AddSecurityOptions(app, security);
+
   std::vector<CLI::App*> controls;
   for (const char* name : {"stop", "pause", "resume", "checkpoint"})
     controls.push_back(
@@ -129,7 +145,7 @@ int main(int argc, char** argv) {
   provenance->add_option("--out", provenance_out, "the JSON file to write")->required();
 
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
-  return runtime::RunGuarded("ctl", runtime::CommonOptions{}, [&] {
+  return runtime::RunGuarded("ctl", security, [&] {
     if (*provenance) {
       runtime::ProvenanceInput input{config_options.config_path, config_options.overrides,
                                      runtime::LoadConfig(config_options), command_line};
