@@ -229,7 +229,8 @@ void ReplayService::Start() {
     tally_ = std::make_unique<PersistentCounters>(config_.checkpoint_path + ".tally", "APRTALLY",
                                                   tables_.size());
     for (size_t i = 0; i < tables_.size(); ++i) {
-      const uint64_t restored = tables_[i]->Stats().total_inserts;
+      const TableStats st = tables_[i]->Stats();
+      const uint64_t restored = st.total_inserts + st.rejected_steps;  // as the tally counts
       const uint64_t before = tally_->previous(i);
       if (config_.resumed && before > restored) {
         tables_[i]->AddLostToRestarts(before - restored);
@@ -294,28 +295,45 @@ void ReplayService::ChunkLoop() {
                                            dds::TopicTraits<dds::TrajectoryChunk>::kKind, qos,
                                            /*max_take=*/8);
   dds::Validator<dds::TrajectoryChunk> validator(node_.run_id(), Limits(config_), &dds_rejects_);
-  std::vector<uint64_t> inserted;  // per table, mirrored into the insert tally
-  for (auto& t : tables_) inserted.push_back(t->Stats().total_inserts);
+  // Per table: the training steps handed to it, inserted or rejected or in hand, mirrored into
+  // the tally before they are handled, so that a restarted server can count what died with this
+  // one (in hand or inserted after the last checkpoint).
+  std::vector<uint64_t> handed;
+  for (auto& t : tables_) {
+    const TableStats st = t->Stats();
+    handed.push_back(st.total_inserts + st.rejected_steps);
+  }
   while (running_) {
     if (!reader.Wait(milliseconds(100))) continue;
-    reader.TakeValid(validator, [&](const dds::TrajectoryChunk& s) {
-      const ChunkView view = ViewOf(s);  // points into the loan: no copy before storage
-      for (size_t i = 0; i < tables_.size(); ++i) {
-        Table* t = tables_[i].get();
-        // Wait as long as the rate limiter holds inserts back (Stop() closes the tables, which
-        // ends the wait): blocking here fills the chunk reader, and DDS flow control then makes
-        // the actors wait. Chunks travel on their own domain (core/dds/node.h), so this stalls
-        // nothing else. Nothing is dropped.
-        InsertResult r;
-        do {
-          r = t->Insert(view, std::chrono::minutes(5));
-        } while (running_ && r.status == Status::kRejected &&
-                 r.reason == RejectReason::kRateLimited);
-        if (r.status == Status::kOk && tally_) tally_->Set(i, inserted[i] += r.count);
+    reader.TakeValidBatch(validator, [&](std::span<const dds::TrajectoryChunk* const> batch) {
+      if (tally_) {
+        for (size_t i = 0; i < tables_.size(); ++i) {
+          for (const dds::TrajectoryChunk* c : batch) {
+            if (!c->evaluation)
+              handed[i] += std::min<uint64_t>(c->num_steps, tables_[i]->options().max_chunk_steps);
+          }
+          tally_->Set(i, handed[i]);
+        }
       }
-      if (queue_) queue_->Insert(view);
+      for (const dds::TrajectoryChunk* s : batch) HandleChunk(*s);
     });
   }
+}
+
+void ReplayService::HandleChunk(const dds::TrajectoryChunk& s) {
+  const ChunkView view = ViewOf(s);  // points into the loan: no copy before storage
+  for (size_t i = 0; i < tables_.size(); ++i) {
+    Table* t = tables_[i].get();
+    // Wait as long as the rate limiter holds inserts back (Stop() closes the tables, which
+    // ends the wait): blocking here fills the chunk reader, and DDS flow control then makes
+    // the actors wait. Chunks travel on their own domain (core/dds/node.h), so this stalls
+    // nothing else. Nothing is dropped.
+    InsertResult r;
+    do {
+      r = t->Insert(view, std::chrono::minutes(5));
+    } while (running_ && r.status == Status::kRejected && r.reason == RejectReason::kRateLimited);
+  }
+  if (queue_) queue_->Insert(view);
 }
 
 void ReplayService::RequestLoop() {

@@ -79,6 +79,7 @@ class ReplayService {
 
  private:
   void ChunkLoop();
+  void HandleChunk(const dds::TrajectoryChunk& chunk);  // into every table (and the queue)
   void RequestLoop();
   void PriorityLoop();
   void StatsLoop();

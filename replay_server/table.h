@@ -133,7 +133,7 @@ class Table {
   void Close();
 
   TableStats Stats() const;
-  // Counts steps that a previous server process inserted after its last checkpoint (it died):
+  // Counts steps that a previous server process took in after its last checkpoint (it died):
   // they are gone, and the counts say so (core/common/persistent_counters.h).
   void AddLostToRestarts(uint64_t steps);
   const TableOptions& options() const { return options_; }

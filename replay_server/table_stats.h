@@ -32,7 +32,7 @@ struct TableStats {
   uint64_t invalid_priority_updates = 0;  // unknown keys; non-finite, negative or > max_priority
   // Step accounting: every agent step an actor had acknowledged is inserted, rejected or lost.
   uint64_t rejected_steps = 0;    // steps of rejected training chunks (rate-limit retries aside)
-  uint64_t lost_to_restarts = 0;  // steps inserted after the last checkpoint of a server that died
+  uint64_t lost_to_restarts = 0;  // steps taken in after the last checkpoint of a server that died
   double weight_mean = 0.0;       // mean selection weight p^α over live items
   double priority_max = 0.0;      // largest raw priority seen (new items get it)
   double beta = 1.0;              // β of the next batch

@@ -32,7 +32,8 @@ void RowLog::Append(const MonitorRow& row) {
   }
   if (jsonl_.is_open()) {
     jsonl_ << "{";
-    for (size_t i = 0; i < values.size(); ++i) jsonl_ << (i ? ", " : "") << '"' << cols[i] << "\": " << values[i];
+    for (size_t i = 0; i < values.size(); ++i)
+      jsonl_ << (i ? ", " : "") << '"' << cols[i] << "\": " << values[i];
     jsonl_ << "}\n" << std::flush;
   }
 }
@@ -41,7 +42,8 @@ std::map<std::string, std::vector<double>> ReadCsvColumns(const std::string& pat
   std::ifstream in(path);
   if (!in) throw Error(ErrorCode::kDataFile, path + ": cannot open");
   std::string line;
-  if (!std::getline(in, line)) throw Error(ErrorCode::kDataFile, path + ": empty file, expected a header");
+  if (!std::getline(in, line))
+    throw Error(ErrorCode::kDataFile, path + ": empty file, expected a header");
   std::vector<std::string> names;
   {
     std::stringstream ss(line);
@@ -59,18 +61,21 @@ std::map<std::string, std::vector<double>> ReadCsvColumns(const std::string& pat
     size_t i = 0;
     while (std::getline(ss, cell, ',')) {
       if (i >= names.size())
-        throw Error(ErrorCode::kDataFile, path + ": line " + std::to_string(line_no) + ": more cells than columns");
+        throw Error(ErrorCode::kDataFile,
+                    path + ": line " + std::to_string(line_no) + ": more cells than columns");
       try {
         columns[names[i]].push_back(std::stod(cell));
       } catch (const std::exception&) {
-        throw Error(ErrorCode::kDataFile, path + ": line " + std::to_string(line_no) + ", column '" +
-                                              names[i] + "': not a number: '" + cell + "'");
+        throw Error(ErrorCode::kDataFile, path + ": line " + std::to_string(line_no) +
+                                              ", column '" + names[i] + "': not a number: '" +
+                                              cell + "'");
       }
       ++i;
     }
     if (i != names.size())
       throw Error(ErrorCode::kDataFile, path + ": line " + std::to_string(line_no) + ": " +
-                                            std::to_string(i) + " cells, expected " + std::to_string(names.size()));
+                                            std::to_string(i) + " cells, expected " +
+                                            std::to_string(names.size()));
   }
   return columns;
 }

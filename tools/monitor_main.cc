@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
     auto next = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                             std::chrono::duration<double>(period_s));
     int printed = 0;
+    auto next_gap_warning = start;
     while (!TerminationRequested()) {
       collector.Poll();
       const auto now = std::chrono::steady_clock::now();
@@ -133,6 +134,17 @@ int main(int argc, char** argv) {
             std::chrono::duration<double>(period_s));
         const auto row = collector.Row(wall);
         log.Append(row);
+        if (tools::UnaccountedBeyondTransit(row) && now >= next_gap_warning) {
+          next_gap_warning = now + std::chrono::seconds(30);
+          std::fprintf(
+              stderr,
+              "apprentice-monitor: warning: %lld acknowledged actor steps are neither inserted, "
+              "rejected nor counted as lost by the replay server (acknowledged %llu, inserted "
+              "%llu)\n",
+              static_cast<long long>(tools::UnaccountedSteps(row)),
+              static_cast<unsigned long long>(row.actor_steps_acked),
+              static_cast<unsigned long long>(row.replay_inserts));
+        }
         refresh ? PrintLive(row, run, true) : PrintPlain(row);
         if (rows > 0 && ++printed >= rows) break;
       }

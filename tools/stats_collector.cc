@@ -81,6 +81,17 @@ std::vector<double> RowValues(const MonitorRow& r) {
           static_cast<double>(r.replay_lost)};
 }
 
+int64_t UnaccountedSteps(const MonitorRow& r) {
+  return static_cast<int64_t>(r.actor_steps_acked) -
+         static_cast<int64_t>(r.replay_inserts + r.replay_rejected_steps + r.replay_lost);
+}
+
+bool UnaccountedBeyondTransit(const MonitorRow& r) {
+  if (r.replay_inserts == 0) return false;
+  const double gap = static_cast<double>(UnaccountedSteps(r));
+  return gap > 20000.0 && gap > 3.0 * r.env_steps_per_s;
+}
+
 void RestartSafeCounts::Update(const std::string& sender, uint64_t incarnation, uint64_t count,
                                bool total) {
   auto [it, fresh] = senders_.try_emplace(sender);

@@ -65,6 +65,13 @@ class RestartSafeCounts {
   std::map<std::string, Sender> senders_;
 };
 
+// Acknowledged actor steps that the replay server neither inserted, rejected nor counted as lost:
+// what is in transit (the processes report a second apart), or steps vanishing uncounted.
+int64_t UnaccountedSteps(const MonitorRow& row);
+// The gap is beyond transit: over 20k steps and over 3 s of actor output, in a run whose actors
+// feed a replay server (the on-policy learners take chunks themselves: no inserts, no check).
+bool UnaccountedBeyondTransit(const MonitorRow& row);
+
 // Column names and values, in the same order; the CSV header and the JSONL keys.
 std::vector<std::string> RowColumns();
 std::vector<double> RowValues(const MonitorRow& row);

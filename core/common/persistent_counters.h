@@ -1,7 +1,7 @@
 // Counters in a small memory-mapped file, so that they outlive the process that counts: after a
 // kill -9 or a crash, its restarted successor reads what was counted up to the last moment.
-// The replay server keeps its insert counts this way (steps inserted after its last checkpoint
-// are then counted as lost, not silently gone); actors keep their step counts (a restarted actor
+// The replay server counts the steps handed to its tables this way (those inserted or in hand
+// after its last checkpoint are then counted as lost, not silently gone); actors keep their step counts (a restarted actor
 // goes on counting where it stopped). The file lives in the page cache: it survives the process,
 // not a machine crash.
 //

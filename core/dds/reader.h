@@ -19,16 +19,17 @@
 //    ddsperf's default "sub listener" mode does): no hand-off, for high-rate streams.
 #pragma once
 
+#include <dds/dds.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <span>
 #include <string>
 #include <vector>
-
-#include <dds/dds.h>
 
 #include "core/dds/dds_error.h"
 #include "core/dds/node.h"
@@ -158,6 +159,18 @@ class Reader {
     return accepted;
   }
 
+  // As TakeValid, but hands all the accepted samples of one take to on_batch(span<const T* const>)
+  // at once (valid during the call), for a consumer that must count a batch before handling it.
+  template <typename F>
+  size_t TakeValidBatch(Validator<T>& validator, F&& on_batch) {
+    batch_.clear();
+    Take([&](const T& sample) {
+      if (validator.Accept(sample)) batch_.push_back(&sample);
+    });
+    if (!batch_.empty()) on_batch(std::span<const T* const>(batch_.data(), batch_.size()));
+    return batch_.size();
+  }
+
   // Calls on_sample(const T&) on Cyclone's receive thread for every sample with data, from now
   // until StopListening() or destruction; samples already waiting are delivered first (on the
   // calling thread). on_sample must be quick (it holds up this domain's receive thread, which
@@ -217,7 +230,8 @@ class Reader {
     if (!on_listen_) return;
     const uint32_t max = listen_slots_.size();
     for (;;) {
-      const dds_return_t n = dds_take(handle_, listen_slots_.samples(), listen_slots_.infos(), max, max);
+      const dds_return_t n =
+          dds_take(handle_, listen_slots_.samples(), listen_slots_.infos(), max, max);
       if (n <= 0) return;  // an error here has nobody to go to; the next arrival retries
       for (dds_return_t i = 0; i < n; ++i) {
         if (!listen_slots_.infos()[i].valid_data) continue;
@@ -236,7 +250,8 @@ class Reader {
   dds_entity_t waitset_ = 0;
   dds_entity_t condition_ = 0;
   dds_entity_t guard_ = 0;
-  detail::SampleSlots slots_;  // Take()
+  detail::SampleSlots slots_;    // Take()
+  std::vector<const T*> batch_;  // TakeValidBatch(): into slots_
   std::atomic<bool> closed_{false};
   // Listen(): the callback and its own samples, used by one thread at a time (listen_mutex_).
   detail::SampleSlots listen_slots_;

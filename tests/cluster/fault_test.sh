@@ -37,6 +37,7 @@ wait_for 30 grep -q "the replay-server died (signal KILL); restarting it" "$log"
 wait_for 30 test -s "runs/$name/checkpoints/learner.ckpt" || fail "no learner checkpoint"
 sleep 3
 updates_before=$(col learner_updates | cut -d. -f1) rate=$(col updates_per_s | cut -d. -f1)
+version_before=$(col policy_version | cut -d. -f1)
 rows_before=$(rows)
 kill -KILL "$(pid_of learner)" || fail "no learner to kill"
 wait_for 30 grep -q "the learner died (signal KILL); restarting it" "$log" || fail "the learner was not restarted"
@@ -48,6 +49,12 @@ lowest=$(awk -F, -v from="$rows_before" 'NR == 1 { for (i = 1; i <= NF; i++) if 
 [ "$lowest" -ge $((updates_before - 5 * rate - 200)) ] ||
   fail "learner updates went back from $updates_before to $lowest after its restart (more than a checkpoint interval at $rate/s)"
 echo "learner restart: $updates_before updates before the kill, $lowest the lowest after ($rate/s)"
+# The policy version likewise: weights are published every few updates, so at most that share.
+lowest_version=$(awk -F, -v from="$rows_before" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "policy_version") k = i; next }
+  NR - 1 > from { v = int($k); if (v > 0 && (m == "" || v < m)) m = v } END { print (m == "" ? 0 : m) }' "runs/$name/monitor.csv")
+allowed=$(awk -v v="$version_before" -v u="$updates_before" -v r="$rate" 'BEGIN { print int(v - (u > 0 ? v / u : 1) * (5 * r + 200) - 1) }')
+[ "$lowest_version" -ge "$allowed" ] ||
+  fail "the policy version went back from $version_before to $lowest_version after the learner's restart (allowed: $allowed)"
 sleep 4
 kill -KILL "$(pid_of evaluator)" || fail "no evaluator to kill"
 wait_for 30 grep -q "the evaluator died (signal KILL); restarting it" "$log" || fail "the evaluator was not restarted"
@@ -59,9 +66,10 @@ replay=$(pid_of replay)
 kill -STOP "$replay" && sleep 5 && kill -CONT "$replay"
 sleep 3
 # Accounting, with the actors paused so that nothing is in transit: every step the replay server
-# acknowledged was inserted, rejected, or counted as lost to its restart (its insert tally). What
-# the killed server held in its DDS reader unread (at most chunk_backlog + 8 chunks of 16 steps)
-# is the only gap allowed; a killed actor's chunks may arrive unacknowledged (negative gap).
+# acknowledged was inserted, rejected, or counted as lost to its restart (its tally). What the
+# killed server's DDS reader had acknowledged but not handed out (at most chunk_backlog = 32
+# chunks of 16 steps) is the only gap allowed; a killed actor's chunks may arrive unacknowledged
+# (a negative gap).
 build/bin/apprentice-ctl --run "$name" --target actor --timeout 10 pause >/dev/null || fail "apprentice-ctl pause failed"
 sleep 5
 acked=$(col actor_steps_acked | cut -d. -f1) inserted=$(col replay_inserts | cut -d. -f1)
@@ -69,7 +77,7 @@ rejected=$(col replay_rejected_steps | cut -d. -f1) lost=$(col replay_lost | cut
 gap=$((acked - inserted - rejected - lost))
 echo "accounting: acknowledged $acked, inserted $inserted, rejected $rejected, lost to the replay restart $lost: gap $gap"
 [ "$acked" -gt 0 ] || fail "no acknowledged actor steps in the monitor"
-[ "$gap" -le $(((32 + 8) * 16)) ] && [ "$gap" -ge $((-2 * 16 * 16)) ] ||
+[ "$gap" -le $((32 * 16)) ] && [ "$gap" -ge $((-2 * 16 * 16)) ] ||
   fail "acknowledged steps unaccounted for: $gap (acked $acked, inserted $inserted, rejected $rejected, lost $lost)"
 build/bin/apprentice-ctl --run "$name" --target actor --timeout 10 resume >/dev/null || fail "apprentice-ctl resume failed"
 wait "$launcher"

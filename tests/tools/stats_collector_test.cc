@@ -48,6 +48,23 @@ TEST(RestartSafeCountsTest, ASenderThatReportsTotalsReplacesInsteadOfAdding) {
   EXPECT_EQ(c.Total("actor-0"), 26100u);
 }
 
+TEST(StepAccountingTest, WarnsOnlyBeyondWhatTransitExplains) {
+  MonitorRow r;
+  r.actor_steps_acked = 100000;
+  r.env_steps_per_s = 5000;
+  EXPECT_FALSE(UnaccountedBeyondTransit(r));  // no replay inserts: an on-policy run
+  r.replay_inserts = 90000;
+  r.replay_rejected_steps = 400;
+  r.replay_lost = 1000;
+  EXPECT_EQ(UnaccountedSteps(r), 8600);
+  EXPECT_FALSE(UnaccountedBeyondTransit(r));  // under 20k: in transit
+  r.replay_inserts = 60000;
+  EXPECT_EQ(UnaccountedSteps(r), 38600);
+  EXPECT_TRUE(UnaccountedBeyondTransit(r));
+  r.env_steps_per_s = 20000;  // 3 s of output is 60k steps: still transit
+  EXPECT_FALSE(UnaccountedBeyondTransit(r));
+}
+
 // Waits until the collector's row satisfies pred (the samples travel over DDS).
 template <typename Pred>
 MonitorRow PollUntil(StatsCollector& collector, Pred pred) {
