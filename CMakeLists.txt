@@ -22,11 +22,14 @@ include(cmake/ApprenticeHelpers.cmake)
 
 add_subdirectory(proto)
 add_subdirectory(core)
-foreach(component actor replay_server discriminator_server learner tools)
+set(APPRENTICE_PROCESS_FOLDERS actor replay_server discriminator_server learner tools)
+foreach(component ${APPRENTICE_PROCESS_FOLDERS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
 endforeach()
+# Process folders depend on core/ and proto/ only: what two processes share belongs in core/.
+apprentice_check_process_links(${APPRENTICE_PROCESS_FOLDERS})
 
 if(APPRENTICE_BUILD_TESTS)
   enable_testing()

@@ -6,9 +6,9 @@
 // Exit codes: 0 ok, 1 runtime failure, 2 usage or config error (bad demonstrations included).
 #include <CLI/CLI.hpp>
 
+#include "core/discriminator/settings.h"
 #include "core/runtime/process_main.h"
 #include "discriminator_server/server.h"
-#include "discriminator_server/settings.h"
 
 using namespace apprentice;
 
@@ -26,8 +26,9 @@ int main(int argc, char** argv) {
       {"discriminator"}, [](const Config& c) { discriminator::ReadDiscriminatorSettings(c); }};
   return runtime::RunGuarded("discriminator", common, [&] {
     if (auto code = runtime::AnswerConfigQuery(common, readers)) return *code;
-    runtime::JoinedRun run = runtime::JoinRun(
-        common, "discriminator", std::chrono::milliseconds(static_cast<int64_t>(config_wait_s * 1000)));
+    runtime::JoinedRun run =
+        runtime::JoinRun(common, "discriminator",
+                         std::chrono::milliseconds(static_cast<int64_t>(config_wait_s * 1000)));
     runtime::CheckProcessConfig(run.config, readers);
     options.allow_fresh = common.allow_fresh;
     discriminator::RunDiscriminatorServer(*run.node, run.config, options);

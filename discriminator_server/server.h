@@ -19,8 +19,8 @@
 
 #include "core/common/config.h"
 #include "core/dds/node.h"
-#include "discriminator_server/settings.h"
-#include "discriminator_server/trainer.h"
+#include "core/discriminator/settings.h"
+#include "core/discriminator/trainer.h"
 
 namespace apprentice::discriminator {
 

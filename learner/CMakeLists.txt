@@ -14,6 +14,6 @@ apprentice_library(apprentice_learner
     ddpgfd/sequence_shaping.cc
     ddpgfd/ddpgfd_learner.cc
     learner.cc
-  DEPS apprentice_learner_pofd apprentice_shaping apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
+  DEPS apprentice_learner_pofd apprentice_replay_data apprentice_shaping apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
        Threads::Threads)
 apprentice_executable(apprentice-learner SOURCES main.cc DEPS apprentice_learner CLI11::CLI11)

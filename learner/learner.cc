@@ -3,9 +3,9 @@
 #include <functional>
 
 #include "core/common/error.h"
+#include "core/discriminator/settings.h"
 #include "core/envs/registry.h"
 #include "core/policy/policy_config.h"
-#include "discriminator_server/settings.h"
 #include "learner/ddpgfd/ddpgfd_learner.h"
 #include "learner/ddpgfd/settings.h"
 #include "learner/pofd/on_policy_learner.h"
@@ -15,9 +15,10 @@ namespace apprentice::learner {
 namespace {
 
 Error UnknownAlgorithm(const Config& config, const std::string& algorithm) {
-  return Error(ErrorCode::kConfig, config.source() + ": field 'algorithm': no learner for '" + algorithm +
-                                       "' in this build (have: ddpgfd, ddpg, td3, pofd-ppo, pofd-trpo, "
-                                       "ppo, trpo, gail, bc)");
+  return Error(ErrorCode::kConfig,
+               config.source() + ": field 'algorithm': no learner for '" + algorithm +
+                   "' in this build (have: ddpgfd, ddpg, td3, pofd-ppo, pofd-trpo, "
+                   "ppo, trpo, gail, bc)");
 }
 
 // The learner.* keys `read` asks for when the config's algorithm is `algorithm`.
@@ -55,11 +56,11 @@ LearnerPlan PlanLearner(const Config& config) {
   policy::ReadPolicyConfig(config, spec);
   plan.sections = {"run", "dds", "task", "demos", "policy", "budget", "learner"};
   if (ddpgfd::IsDdpgFamily(plan.algorithm)) {
-    plan.needs_discriminator_process = ddpgfd::ReadDdpgfdSettings(config).shaping.uses_discriminator();
+    plan.needs_discriminator_process =
+        ddpgfd::ReadDdpgfdSettings(config).shaping.uses_discriminator();
     plan.foreign.push_back({"the on-policy learners (pofd-ppo, pofd-trpo, ppo, trpo, gail, bc)",
-                            LearnerKeysOf(config, "pofd-ppo", [](const Config& c) {
-                              pofd::ReadOnPolicySettings(c);
-                            })});
+                            LearnerKeysOf(config, "pofd-ppo",
+                                          [](const Config& c) { pofd::ReadOnPolicySettings(c); })});
   } else {
     const pofd::OnPolicySettings s = pofd::ReadOnPolicySettings(config);
     plan.needs_discriminator_process =
@@ -68,10 +69,9 @@ LearnerPlan PlanLearner(const Config& config) {
       discriminator::ReadDiscriminatorSettings(config);  // trained inside the learner
       plan.sections.push_back("discriminator");
     }
-    plan.foreign.push_back({"the off-policy learners (ddpgfd, ddpg, td3)",
-                            LearnerKeysOf(config, "ddpgfd", [](const Config& c) {
-                              ddpgfd::ReadDdpgfdSettings(c);
-                            })});
+    plan.foreign.push_back(
+        {"the off-policy learners (ddpgfd, ddpg, td3)",
+         LearnerKeysOf(config, "ddpgfd", [](const Config& c) { ddpgfd::ReadDdpgfdSettings(c); })});
   }
   return plan;
 }

@@ -27,7 +27,7 @@
 
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
-#include "replay_server/sample_batch.h"
+#include "core/replay/sample_batch.h"
 
 namespace apprentice::learner {
 
@@ -36,13 +36,13 @@ struct SampleSpec {
   uint32_t batch_size = 256;
   uint32_t sequence_length = 2;  // n + 1 observation rows
   float min_demo_fraction = 0.0f;
-  uint32_t timeout_ms = 1000;    // how long the server may hold the request
+  uint32_t timeout_ms = 1000;  // how long the server may hold the request
 };
 
 struct SampleClientOptions {
-  uint32_t obs_dim = 0;          // replies of other dimensions are rejected
+  uint32_t obs_dim = 0;  // replies of other dimensions are rejected
   uint32_t act_dim = 0;
-  int prefetch = 2;              // outstanding requests, 1..8
+  int prefetch = 2;  // outstanding requests, 1..8
   std::chrono::milliseconds reply_grace{2000};
 };
 
@@ -56,9 +56,9 @@ struct SampleClientCounters {
   uint64_t shutting_down = 0;
   uint64_t bad_requests = 0;  // BAD_REQUEST replies (fatal only kBadRequestsToFail in a row)
   uint64_t replies_seen = 0;  // every reply on the topic (any requester)
-  uint64_t in_flight = 0;  // now: requests awaiting a reply
-  uint64_t ready = 0;      // now: batches waiting to be taken
-  int matched_servers = 0; // now: readers matched on the request topic
+  uint64_t in_flight = 0;     // now: requests awaiting a reply
+  uint64_t ready = 0;         // now: batches waiting to be taken
+  int matched_servers = 0;    // now: readers matched on the request topic
 };
 
 enum class NextStatus { kOk, kTimeout, kBadRequest, kClosed };

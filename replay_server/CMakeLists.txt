@@ -12,7 +12,7 @@ apprentice_library(apprentice_replay
     table.cc
     checkpoint.cc
     queue_table.cc
-  DEPS apprentice_common apprentice_demos Threads::Threads)
+  DEPS apprentice_replay_data apprentice_common apprentice_demos Threads::Threads)
 
 # The DDS edge and the process (core/dds and core/runtime are built by now).
 apprentice_library(apprentice_replay_service

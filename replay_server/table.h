@@ -24,10 +24,10 @@
 #include <string>
 
 #include "core/demos/dataset.h"
+#include "core/replay/sample_batch.h"
 #include "replay_server/beta_schedule.h"
 #include "replay_server/chunk_validation.h"
 #include "replay_server/rate_limiter.h"
-#include "replay_server/sample_batch.h"
 #include "replay_server/selector.h"
 #include "replay_server/step_storage.h"
 #include "replay_server/table_stats.h"
@@ -39,7 +39,7 @@ struct TableOptions {
   std::string selector = "prioritized";  // "prioritized" or "uniform"
   uint32_t obs_dim = 0;
   uint32_t act_dim = 0;
-  size_t capacity = 1'000'000;     // agent steps
+  size_t capacity = 1'000'000;  // agent steps
   double alpha = 0.6;
   double beta0 = 0.4;
   uint64_t beta_anneal_batches = 100'000;
@@ -47,7 +47,7 @@ struct TableOptions {
   // Largest raw priority an update may set: larger (and non-finite or negative) ones are counted
   // as invalid and dropped, so one bad or forged update cannot take over sampling.
   double max_priority = 1e6;
-  double demo_bonus = 1.0;         // ε_D
+  double demo_bonus = 1.0;  // ε_D
   uint32_t max_chunk_steps = 1000;
   uint32_t max_batch_size = 1024;
   uint32_t max_sequence_length = 64;  // n + 1 rows
@@ -70,7 +70,7 @@ struct InsertResult {
 
 struct SampleSpec {
   uint32_t batch_size = 256;
-  uint32_t sequence_length = 2;    // n + 1
+  uint32_t sequence_length = 2;  // n + 1
   float min_demo_fraction = 0.0f;
   std::chrono::milliseconds timeout{1000};
 };

@@ -28,9 +28,9 @@
 #include "core/nets/normaliser.h"
 #include "core/nets/optimiser.h"
 #include "core/policy/policy_config.h"
+#include "core/replay/sample_batch.h"
 #include "learner/checkpoint_file.h"
 #include "learner/ddpgfd/settings.h"
-#include "replay_server/sample_batch.h"
 
 namespace apprentice::learner::ddpgfd {
 
@@ -45,25 +45,27 @@ struct UpdateReport {
   double critic_loss_1 = 0;  // weighted mean of (Q − y1)²
   double critic_loss_n = 0;  // weighted mean of (Q − yn)²
   double l2_loss = 0;
-  double actor_loss = 0;     // −mean Q(s, π(s)) + BC, of the last actor step
+  double actor_loss = 0;  // −mean Q(s, π(s)) + BC, of the last actor step
   double bc_loss = 0;
-  double mean_q = 0;         // mean Q(s0, a0)
-  double mean_abs_td = 0;    // mean |y1 − Q|
+  double mean_q = 0;       // mean Q(s0, a0)
+  double mean_abs_td = 0;  // mean |y1 − Q|
   double priority_mean = 0;
   double demo_fraction = 0;  // share of demonstrations in the batch
   double q_filter_kept = 0;  // share of demo samples the Q-filter kept (BC on)
   double critic_grad_norm = 0, actor_grad_norm = 0;
   bool actor_updated = false;
-  bool finite = true;        // false: the loss was not finite; nothing was changed
+  bool finite = true;  // false: the loss was not finite; nothing was changed
 };
 
 class DdpgfdAgent {
  public:
   // Rewrites the rewards of a batch (B × (L−1), row-major; a copy of batch.rewards) before the
   // targets of every update, pretraining included: POfD shaping (sequence_shaping.h).
-  using RewardRewriter = std::function<void(const replay::SampleBatch&, std::vector<float>& rewards)>;
+  using RewardRewriter =
+      std::function<void(const replay::SampleBatch&, std::vector<float>& rewards)>;
 
-  DdpgfdAgent(const DdpgfdSettings& settings, const policy::PolicyConfig& policy_config, uint64_t seed);
+  DdpgfdAgent(const DdpgfdSettings& settings, const policy::PolicyConfig& policy_config,
+              uint64_t seed);
 
   const UpdateReport& Update(const replay::SampleBatch& batch, UpdateMode mode);
   // Priorities of the last Update, one per sequence (for PriorityUpdate).
@@ -107,7 +109,8 @@ class DdpgfdAgent {
   uint64_t updates_ = 0, actor_updates_ = 0;
   UpdateReport report_;
   // Workspaces, sized on first use.
-  nets::Matrix obs0_raw_, act0_, next_raw_, obs0_norm_, next_norm_, a_next_, obs_cat_, act_cat_, d_act_;
+  nets::Matrix obs0_raw_, act0_, next_raw_, obs0_norm_, next_norm_, a_next_, obs_cat_, act_cat_,
+      d_act_;
   nets::RowVector q_next_, q2_, y1_, yn_, q_data_, dq_, delta_sq_, dq_actor_, current_weights_;
   std::vector<float> rewards_, priorities_;
   std::vector<uint32_t> demo_index_;

@@ -11,16 +11,16 @@
 #include <vector>
 
 #include "core/nets/tensor.h"
+#include "core/replay/sample_batch.h"
 #include "core/shaping/discriminator_model.h"
 #include "core/shaping/reward_shaping.h"
-#include "replay_server/sample_batch.h"
 
 namespace apprentice::learner::ddpgfd {
 
 struct SequenceShapingReport {
-  uint64_t steps = 0;       // steps rewritten (Σ lengths)
-  double mean_bonus = 0;    // mean −log D_w over them
-  double mean_term = 0;     // mean λ1 · (−log D_w): what shaping added per step
+  uint64_t steps = 0;     // steps rewritten (Σ lengths)
+  double mean_bonus = 0;  // mean −log D_w over them
+  double mean_term = 0;   // mean λ1 · (−log D_w): what shaping added per step
 };
 
 class SequenceShaper {
@@ -30,7 +30,8 @@ class SequenceShaper {
 
   // rewards: B × (L−1) row-major, as batch.rewards (the agent passes a copy of them). Throws
   // Error(kInvalidArgument) when sizes or dimensions do not fit the batch or the model.
-  const SequenceShapingReport& Shape(const replay::SampleBatch& batch, const shaping::ShapingTerms& terms,
+  const SequenceShapingReport& Shape(const replay::SampleBatch& batch,
+                                     const shaping::ShapingTerms& terms,
                                      std::vector<float>& rewards);
   const SequenceShapingReport& report() const { return report_; }
 
@@ -42,6 +43,7 @@ class SequenceShaper {
 };
 
 // Without discriminator weights: r' = w_env · r for the stored steps (λ1 term absent).
-void WeightEnvRewards(const replay::SampleBatch& batch, float env_weight, std::vector<float>& rewards);
+void WeightEnvRewards(const replay::SampleBatch& batch, float env_weight,
+                      std::vector<float>& rewards);
 
 }  // namespace apprentice::learner::ddpgfd

@@ -1,7 +1,7 @@
 // The arithmetic of a DDPGfD update that does not involve a network, as free functions so the
 // tests can check them against hand-computed values.
 //
-// A batch (replay_server/sample_batch.h) holds B sequences; sequence b has m = lengths[b] ≤ n
+// A batch (core/replay/sample_batch.h) holds B sequences; sequence b has m = lengths[b] ≤ n
 // transitions, observation rows 0..m, and bootstraps from row m unless its last step carries
 // kStepTerminated (only a sequence's last step can end an episode; truncation bootstraps).
 //   1-step target  y1_b = r_b0 + γ · [step 0 not terminated] · Q'(s_b1, π'(s_b1))
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "core/nets/tensor.h"
-#include "replay_server/sample_batch.h"
+#include "core/replay/sample_batch.h"
 
 namespace apprentice::learner::ddpgfd {
 
@@ -36,11 +36,11 @@ void ComputeTargets(const replay::SampleBatch& batch, std::span<const float> rew
 bool LastStepTerminated(const replay::SampleBatch& batch, uint32_t b);
 
 // out_b = delta_sq_b + lambda3 · |grad_a column b|² + epsilon.
-void ComputePriorities(const nets::RowVectorRef& delta_sq, const nets::MatrixRef& grad_a, float lambda3,
-                       float epsilon, std::vector<float>& out);
+void ComputePriorities(const nets::RowVectorRef& delta_sq, const nets::MatrixRef& grad_a,
+                       float lambda3, float epsilon, std::vector<float>& out);
 
-// mask_b = 1 for demonstration samples where (without the filter, always) Q(s, a_demo) > Q(s, π(s)).
-// Returns the number of samples the mask keeps.
+// mask_b = 1 for demonstration samples where (without the filter, always) Q(s, a_demo) > Q(s,
+// π(s)). Returns the number of samples the mask keeps.
 int QFilterMask(std::span<const uint8_t> is_demo, const nets::RowVectorRef& q_demo,
                 const nets::RowVectorRef& q_pi, bool use_filter, std::vector<uint8_t>& mask);
 

@@ -2,9 +2,9 @@
 
 #include "core/common/error.h"
 #include "core/demos/reader.h"
+#include "core/discriminator/settings.h"
 #include "core/envs/registry.h"
 #include "core/policy/policy_config.h"
-#include "discriminator_server/settings.h"
 
 namespace apprentice::learner::pofd {
 

@@ -10,8 +10,8 @@
 
 #include "core/common/config.h"
 #include "core/demos/dataset.h"
+#include "core/discriminator/trainer.h"
 #include "core/shaping/discriminator_model.h"
-#include "discriminator_server/trainer.h"
 #include "learner/pofd/agent.h"
 #include "learner/pofd/local_rollouts.h"
 #include "learner/pofd/rollout.h"

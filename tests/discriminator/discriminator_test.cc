@@ -5,9 +5,9 @@
 #include <fstream>
 
 #include "core/common/error.h"
+#include "core/discriminator/trainer.h"
 #include "core/shaping/reward_shaping.h"
 #include "discriminator_server/server.h"
-#include "discriminator_server/trainer.h"
 #include "tests/common/subprocess.h"
 #include "tests/discriminator/synthetic.h"
 

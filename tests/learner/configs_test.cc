@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/discriminator/settings.h"
 #include "core/envs/registry.h"
 #include "core/policy/policy_config.h"
-#include "discriminator_server/settings.h"
 #include "learner/ddpgfd/settings.h"
 #include "learner/learner.h"
 #include "replay_server/replay_service.h"
@@ -24,7 +24,8 @@ std::vector<std::filesystem::path> ShippedConfigs() {
   EXPECT_NE(root, nullptr);
   std::vector<std::filesystem::path> paths;
   if (root == nullptr) return paths;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(root) / "configs"))
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(root) / "configs"))
     if (entry.path().extension() == ".yaml") paths.push_back(entry.path());
   return paths;
 }
@@ -36,7 +37,8 @@ TEST(Configs, OffPolicyExperimentsAreConsistent) {
     if (!ddpgfd::IsDdpgFamily(config.Get<std::string>("algorithm", ""))) continue;
     SCOPED_TRACE(path.string());
     const ddpgfd::DdpgfdSettings s = ddpgfd::ReadDdpgfdSettings(config);
-    const envs::EnvSpec spec = envs::MakeEnv(config.Get<std::string>("task.name"), config.Section("task"))->spec();
+    const envs::EnvSpec spec =
+        envs::MakeEnv(config.Get<std::string>("task.name"), config.Section("task"))->spec();
     policy::ReadPolicyConfig(config, spec);
     const replay::ReplayServiceConfig r = replay::ReplayServiceConfigFrom(config);
     EXPECT_EQ(r.obs_dim, static_cast<uint32_t>(spec.obs_dim));
@@ -48,7 +50,8 @@ TEST(Configs, OffPolicyExperimentsAreConsistent) {
     EXPECT_LE(s.batch_size, table->max_batch_size);
     EXPECT_LE(s.n_step + 1, table->max_sequence_length);
     if (s.updates_per_env_step > 0 && table->rate_limiter.samples_per_insert > 0) {
-      EXPECT_NEAR(table->rate_limiter.samples_per_insert / s.batch_size, s.updates_per_env_step, 1e-6);
+      EXPECT_NEAR(table->rate_limiter.samples_per_insert / s.batch_size, s.updates_per_env_step,
+                  1e-6);
     }
     if (s.pretrain_steps > 0 || s.min_demo_fraction > 0) {
       EXPECT_FALSE(r.demos_path.empty());
@@ -72,24 +75,31 @@ TEST(Configs, PlanSaysWhenADiscriminatorProcessIsNeeded) {
     const Config config = Config::LoadFile(path.string());
     const LearnerPlan plan = PlanLearner(config);
     const std::string name = path.filename().string();
-    const bool pofd_or_gail = name.find("-pofd") != std::string::npos || name.find("-gail") != std::string::npos;
+    const bool pofd_or_gail =
+        name.find("-pofd") != std::string::npos || name.find("-gail") != std::string::npos;
     EXPECT_EQ(plan.needs_discriminator_process, pofd_or_gail);
     ++planned;
   }
   EXPECT_GE(planned, 20);
 
   const std::string base = "run: {name: plan}\ntask: {name: inverted-pendulum}\n";
-  auto plan = [&](const std::string& yaml) { return PlanLearner(Config::FromString(base + yaml, "t.yaml")); };
+  auto plan = [&](const std::string& yaml) {
+    return PlanLearner(Config::FromString(base + yaml, "t.yaml"));
+  };
   EXPECT_FALSE(plan("algorithm: ddpgfd\n").needs_discriminator_process);
-  EXPECT_TRUE(plan("algorithm: ddpgfd\nlearner: {shaping: {lambda1: 0.2}}\n").needs_discriminator_process);
+  EXPECT_TRUE(
+      plan("algorithm: ddpgfd\nlearner: {shaping: {lambda1: 0.2}}\n").needs_discriminator_process);
   // A schedule that starts at 0 still needs the discriminator later.
   EXPECT_TRUE(plan("algorithm: td3\nlearner:\n  shaping:\n    lambda1: 0\n    schedule: linear\n"
-                   "    lambda1_final: 0.5\n").needs_discriminator_process);
+                   "    lambda1_final: 0.5\n")
+                  .needs_discriminator_process);
   // POfD's default λ1 applies without a shaping section; plain PPO needs one only when asked.
   EXPECT_TRUE(plan("algorithm: pofd-ppo\n").needs_discriminator_process);
   EXPECT_FALSE(plan("algorithm: ppo\n").needs_discriminator_process);
-  EXPECT_TRUE(plan("algorithm: ppo\nlearner: {shaping: {lambda1: 0.1}}\n").needs_discriminator_process);
-  EXPECT_FALSE(plan("algorithm: pofd-ppo\nlearner: {shaping: {lambda1: 0}}\n").needs_discriminator_process);
+  EXPECT_TRUE(
+      plan("algorithm: ppo\nlearner: {shaping: {lambda1: 0.1}}\n").needs_discriminator_process);
+  EXPECT_FALSE(
+      plan("algorithm: pofd-ppo\nlearner: {shaping: {lambda1: 0}}\n").needs_discriminator_process);
   EXPECT_FALSE(plan("algorithm: bc\ndemos: {path: d.h5}\n").needs_discriminator_process);
   EXPECT_EQ(plan("algorithm: td3\n").algorithm, "td3");
   EXPECT_THROW(plan("algorithm: sarsa\n"), Error);

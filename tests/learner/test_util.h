@@ -4,9 +4,9 @@
 #include <random>
 
 #include "core/policy/policy_config.h"
+#include "core/replay/sample_batch.h"
 #include "learner/ddpgfd/settings.h"
 #include "proto/trajectory.h"
-#include "replay_server/sample_batch.h"
 
 namespace apprentice::learner::testing {
 
@@ -38,7 +38,8 @@ inline ddpgfd::DdpgfdSettings SmallSettings() {
 
 // A batch of b random sequences of up to seq_len − 1 transitions; some end terminated, some
 // truncated, every third is a demonstration.
-inline replay::SampleBatch RandomBatch(uint32_t b, uint32_t seq_len, uint32_t od, uint32_t ad, uint64_t seed) {
+inline replay::SampleBatch RandomBatch(uint32_t b, uint32_t seq_len, uint32_t od, uint32_t ad,
+                                       uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<float> normal(0.0f, 1.0f);
   std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
@@ -53,9 +54,11 @@ inline replay::SampleBatch RandomBatch(uint32_t b, uint32_t seq_len, uint32_t od
     batch.probabilities[i] = 1.0f / b;
     batch.is_demo[i] = i % 3 == 0 ? 1 : 0;
     for (uint32_t k = 0; k <= m; ++k)
-      for (uint32_t d = 0; d < od; ++d) batch.observations[(size_t{i} * seq_len + k) * od + d] = normal(rng);
+      for (uint32_t d = 0; d < od; ++d)
+        batch.observations[(size_t{i} * seq_len + k) * od + d] = normal(rng);
     for (uint32_t k = 0; k < m; ++k) {
-      for (uint32_t d = 0; d < ad; ++d) batch.actions[(size_t{i} * n + k) * ad + d] = std::clamp(normal(rng), -2.0f, 2.0f);
+      for (uint32_t d = 0; d < ad; ++d)
+        batch.actions[(size_t{i} * n + k) * ad + d] = std::clamp(normal(rng), -2.0f, 2.0f);
       batch.rewards[size_t{i} * n + k] = normal(rng);
     }
     if (i % 4 == 1) batch.step_flags[size_t{i} * n + m - 1] = apprentice_msg_kStepTerminated;

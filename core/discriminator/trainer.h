@@ -16,9 +16,9 @@
 
 #include "core/common/config.h"
 #include "core/demos/dataset.h"
+#include "core/discriminator/settings.h"
 #include "core/nets/optimiser.h"
 #include "core/shaping/discriminator_model.h"
-#include "discriminator_server/settings.h"
 
 namespace apprentice::discriminator {
 

@@ -30,7 +30,7 @@ struct SampleBatch {
   std::vector<float> dense_rewards;
   std::vector<float> behaviour_log_probs;  // empty unless the table stores them
   std::vector<uint8_t> step_flags;
-  double beta = 1.0;                       // β used for the importance weights
+  double beta = 1.0;  // β used for the importance weights
 
   // Sizes every array for b sequences and zero-fills (keeps capacity between calls).
   void Resize(uint32_t b, uint32_t seq_len, uint32_t od, uint32_t ad, bool with_log_probs) {

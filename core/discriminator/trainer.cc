@@ -1,4 +1,4 @@
-#include "discriminator_server/trainer.h"
+#include "core/discriminator/trainer.h"
 
 #include <algorithm>
 #include <cmath>
