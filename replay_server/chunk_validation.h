@@ -7,22 +7,22 @@
 #include <optional>
 #include <string>
 
-#include "replay_server/trajectory.h"
+#include "core/replay/chunk_view.h"
 
 namespace apprentice::replay {
 
 // Why an insert was rejected; counted per reason in the table stats.
 enum class RejectReason : int {
-  kEmpty = 0,      // num_steps == 0
-  kTooLong,        // num_steps above the table's limit
-  kDims,           // obs_dim/act_dim differ from the table's
-  kSizes,          // an array's length does not match num_steps and the dims
-  kNonFinite,      // NaN or inf in observations, actions, rewards, log-probs
-  kFlags,          // unknown flag bits, or kFirst not right after an episode end
-  kBoundaries,     // boundary_steps unsorted, out of range, or missing an end or the last step
-  kEvaluation,     // evaluation chunks are not training data for this table
-  kRateLimited,    // the rate limiter did not admit the insert within its timeout
-  kClosed,         // the table was closed
+  kEmpty = 0,    // num_steps == 0
+  kTooLong,      // num_steps above the table's limit
+  kDims,         // obs_dim/act_dim differ from the table's
+  kSizes,        // an array's length does not match num_steps and the dims
+  kNonFinite,    // NaN or inf in observations, actions, rewards, log-probs
+  kFlags,        // unknown flag bits, or kFirst not right after an episode end
+  kBoundaries,   // boundary_steps unsorted, out of range, or missing an end or the last step
+  kEvaluation,   // evaluation chunks are not training data for this table
+  kRateLimited,  // the rate limiter did not admit the insert within its timeout
+  kClosed,       // the table was closed
   kCount
 };
 inline constexpr int kNumRejectReasons = static_cast<int>(RejectReason::kCount);

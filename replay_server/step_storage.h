@@ -29,37 +29,47 @@
 #include <vector>
 
 #include "core/demos/dataset.h"
-#include "replay_server/trajectory.h"
+#include "core/replay/chunk_view.h"
+#include "core/replay/step_flags.h"
 
 namespace apprentice::replay {
+
+// The storage's own flag bits, above the wire bits of core/replay/step_flags.h: they are set
+// and read only here and are masked off (kWireMask) before a step leaves the server.
+namespace step_flags {
+inline constexpr uint8_t kBoundary = 8;     // storage holds this step's next observation
+inline constexpr uint8_t kDemo = 16;        // a demonstration step
+inline constexpr uint8_t kHasLogProb = 32;  // behaviour_log_prob is meaningful
+static_assert((kWireMask & (kBoundary | kDemo | kHasLogProb)) == 0);
+}  // namespace step_flags
 
 inline constexpr uint64_t kNoKey = ~uint64_t{0};
 
 struct StorageLayout {
   uint32_t obs_dim = 0;
   uint32_t act_dim = 0;
-  size_t capacity = 0;          // agent steps kept before FIFO eviction (> 0)
-  size_t demo_capacity = 0;     // demonstration rows this storage can hold (fixed)
-  bool store_log_probs = false; // keep behaviour log-probs (on-policy tables need them)
-  bool link_chunks = true;      // join consecutive chunks of a stream into one episode
+  size_t capacity = 0;           // agent steps kept before FIFO eviction (> 0)
+  size_t demo_capacity = 0;      // demonstration rows this storage can hold (fixed)
+  bool store_log_probs = false;  // keep behaviour log-probs (on-policy tables need them)
+  bool link_chunks = true;       // join consecutive chunks of a stream into one episode
 };
 
 // Destination rows of one sampled sequence of up to n transitions (n + 1 observation rows).
 // Rows past the sequence's length are left as they were (the caller zero-fills the batch).
 struct SequenceOut {
-  float* observations;       // (n + 1) × obs_dim
-  float* actions;            // n × act_dim
-  float* rewards;            // n
-  float* dense_rewards;      // n
-  float* log_probs;          // n, or nullptr
-  uint8_t* flags;            // n, wire flags only
+  float* observations;   // (n + 1) × obs_dim
+  float* actions;        // n × act_dim
+  float* rewards;        // n
+  float* dense_rewards;  // n
+  float* log_probs;      // n, or nullptr
+  uint8_t* flags;        // n, wire flags only
 };
 
 struct AppendResult {
   uint64_t first_key = kNoKey;  // keys [first_key, first_key + count)
   size_t count = 0;
-  size_t evicted = 0;           // agent steps evicted to make room
-  bool linked = false;          // continued the stream's previous chunk
+  size_t evicted = 0;   // agent steps evicted to make room
+  bool linked = false;  // continued the stream's previous chunk
 };
 
 // A copy of the live contents in key order, for checkpoints (taken under the table lock).

@@ -8,5 +8,5 @@ configure_file(loopback_profile.h.in ${PROJECT_BINARY_DIR}/generated/core/dds/lo
 
 apprentice_library(apprentice_dds
   SOURCES participant.cc qos.cc node.cc validation.cc
-  DEPS apprentice_proto apprentice_common)
+  DEPS apprentice_proto apprentice_replay_data apprentice_common)
 target_include_directories(apprentice_dds PRIVATE ${PROJECT_BINARY_DIR}/generated)

@@ -4,9 +4,15 @@
 #include <span>
 
 #include "core/dds/sequence.h"
+#include "core/replay/step_flags.h"
 
 namespace apprentice::dds {
 namespace {
+
+// The DDS-free step flags every process uses are the wire's (proto/trajectory.idl).
+static_assert(replay::step_flags::kFirst == apprentice_msg_kStepFirst);
+static_assert(replay::step_flags::kTerminated == apprentice_msg_kStepTerminated);
+static_assert(replay::step_flags::kTruncated == apprentice_msg_kStepTruncated);
 
 using std::nullopt;
 
@@ -32,10 +38,12 @@ std::optional<Rejection> CheckDim(std::string_view field, uint32_t dim, uint32_t
                                   uint32_t max_dim) {
   if (dim == 0 || dim > max_dim)
     return Reject(RejectReason::kBadDimensions, std::string(field) + " " + std::to_string(dim) +
-                                                    " outside [1, " + std::to_string(max_dim) + "]");
+                                                    " outside [1, " + std::to_string(max_dim) +
+                                                    "]");
   if (expected != 0 && dim != expected)
     return Reject(RejectReason::kBadDimensions, std::string(field) + " " + std::to_string(dim) +
-                                                    ", this run expects " + std::to_string(expected));
+                                                    ", this run expects " +
+                                                    std::to_string(expected));
   return nullopt;
 }
 
@@ -47,26 +55,37 @@ std::optional<Rejection> CheckNamedValues(const dds_sequence_apprentice_msg_Name
 }
 
 // Reads each group in turn, returning the first rejection.
-#define APPRENTICE_CHECK(expr)            \
-  do {                                    \
-    if (auto r_ = (expr); r_) return r_;  \
+#define APPRENTICE_CHECK(expr)           \
+  do {                                   \
+    if (auto r_ = (expr); r_) return r_; \
   } while (0)
 
 }  // namespace
 
 std::string_view RejectReasonName(RejectReason reason) {
   switch (reason) {
-    case RejectReason::kWrongRun: return "wrong_run";
-    case RejectReason::kStaleSender: return "stale_sender";
-    case RejectReason::kDuplicate: return "duplicate";
-    case RejectReason::kOutOfOrder: return "out_of_order";
-    case RejectReason::kBadDimensions: return "bad_dimensions";
-    case RejectReason::kLengthMismatch: return "length_mismatch";
-    case RejectReason::kNonFinite: return "non_finite";
-    case RejectReason::kTooLarge: return "too_large";
-    case RejectReason::kLayoutMismatch: return "layout_mismatch";
-    case RejectReason::kBadField: return "bad_field";
-    case RejectReason::kCount: break;
+    case RejectReason::kWrongRun:
+      return "wrong_run";
+    case RejectReason::kStaleSender:
+      return "stale_sender";
+    case RejectReason::kDuplicate:
+      return "duplicate";
+    case RejectReason::kOutOfOrder:
+      return "out_of_order";
+    case RejectReason::kBadDimensions:
+      return "bad_dimensions";
+    case RejectReason::kLengthMismatch:
+      return "length_mismatch";
+    case RejectReason::kNonFinite:
+      return "non_finite";
+    case RejectReason::kTooLarge:
+      return "too_large";
+    case RejectReason::kLayoutMismatch:
+      return "layout_mismatch";
+    case RejectReason::kBadField:
+      return "bad_field";
+    case RejectReason::kCount:
+      break;
   }
   return "unknown";
 }
@@ -80,7 +99,8 @@ uint64_t RejectCounters::Total() const {
 std::vector<std::pair<std::string, uint64_t>> RejectCounters::Snapshot() const {
   std::vector<std::pair<std::string, uint64_t>> out;
   for (int i = 0; i < static_cast<int>(RejectReason::kCount); ++i)
-    out.emplace_back(std::string(RejectReasonName(static_cast<RejectReason>(i))), counts_[i].load());
+    out.emplace_back(std::string(RejectReasonName(static_cast<RejectReason>(i))),
+                     counts_[i].load());
   return out;
 }
 
@@ -88,7 +108,8 @@ std::optional<Rejection> CheckRunId(const Header& header, std::string_view run_i
   if (GetString(header.run_id) != run_id)
     return Reject(RejectReason::kWrongRun, "run id '" + std::string(GetString(header.run_id)) +
                                                "', expected '" + std::string(run_id) + "'");
-  if (GetString(header.sender_id).empty()) return Reject(RejectReason::kBadField, "empty sender id");
+  if (GetString(header.sender_id).empty())
+    return Reject(RejectReason::kBadField, "empty sender id");
   return nullopt;
 }
 
@@ -105,12 +126,13 @@ std::optional<Rejection> SequenceTracker::Check(const Header& header) {
     return nullopt;
   }
   if (header.incarnation < state.incarnation)
-    return Reject(RejectReason::kStaleSender, "sample from an older incarnation of " + std::string(sender));
+    return Reject(RejectReason::kStaleSender,
+                  "sample from an older incarnation of " + std::string(sender));
   if (header.seq == state.seq)
     return Reject(RejectReason::kDuplicate, "duplicate seq " + std::to_string(header.seq));
   if (header.seq < state.seq)
-    return Reject(RejectReason::kOutOfOrder, "seq " + std::to_string(header.seq) + " after " +
-                                                 std::to_string(state.seq));
+    return Reject(RejectReason::kOutOfOrder,
+                  "seq " + std::to_string(header.seq) + " after " + std::to_string(state.seq));
   state.seq = header.seq;
   return nullopt;
 }
@@ -118,7 +140,8 @@ std::optional<Rejection> SequenceTracker::Check(const Header& header) {
 std::optional<Rejection> CheckContent(const TrajectoryChunk& s, const ValidationLimits& l) {
   if (s.num_steps == 0 || s.num_steps > l.max_chunk_steps)
     return Reject(RejectReason::kBadDimensions, "num_steps " + std::to_string(s.num_steps) +
-                                                    " outside [1, " + std::to_string(l.max_chunk_steps) + "]");
+                                                    " outside [1, " +
+                                                    std::to_string(l.max_chunk_steps) + "]");
   APPRENTICE_CHECK(CheckDim("obs_dim", s.obs_dim, l.obs_dim, l.max_dim));
   APPRENTICE_CHECK(CheckDim("act_dim", s.act_dim, l.act_dim, l.max_dim));
   const uint64_t t = s.num_steps;
@@ -140,11 +163,12 @@ std::optional<Rejection> CheckContent(const TrajectoryChunk& s, const Validation
     const bool listed = next < boundaries.size() && boundaries[next] == step;
     if (next < boundaries.size() && boundaries[next] < step)
       return Reject(RejectReason::kBadField, "boundary_steps not strictly increasing");
-    const bool ends = (flags[step] & (apprentice_msg_kStepTerminated | apprentice_msg_kStepTruncated)) != 0;
+    const bool ends = (flags[step] & replay::step_flags::kEnd) != 0;
     if (ends && !listed)
-      return Reject(RejectReason::kBadField, "episode end at step " + std::to_string(step) +
-                                                 " missing from boundary_steps");
-    if (flags[step] > 7) return Reject(RejectReason::kBadField, "unknown step flag bits");
+      return Reject(RejectReason::kBadField,
+                    "episode end at step " + std::to_string(step) + " missing from boundary_steps");
+    if ((flags[step] & ~replay::step_flags::kWireMask) != 0)
+      return Reject(RejectReason::kBadField, "unknown step flag bits");
     if (listed) ++next;
   }
   if (next != boundaries.size())
@@ -197,7 +221,8 @@ std::optional<Rejection> CheckContent(const SampleRequest& s, const ValidationLi
   if (s.batch_size == 0 || s.batch_size > l.max_batch_size)
     return Reject(RejectReason::kBadDimensions, "batch_size " + std::to_string(s.batch_size));
   if (s.sequence_length < 2 || s.sequence_length > l.max_sequence_length)
-    return Reject(RejectReason::kBadDimensions, "sequence_length " + std::to_string(s.sequence_length));
+    return Reject(RejectReason::kBadDimensions,
+                  "sequence_length " + std::to_string(s.sequence_length));
   if (GetString(s.table).empty()) return Reject(RejectReason::kBadField, "empty table name");
   if (!(s.min_demo_fraction >= 0.0f && s.min_demo_fraction <= 1.0f))
     return Reject(RejectReason::kBadField, "min_demo_fraction outside [0, 1]");
@@ -211,7 +236,8 @@ std::optional<Rejection> CheckContent(const SampleReply& s, const ValidationLimi
   if (s.batch_size == 0 || s.batch_size > l.max_batch_size)
     return Reject(RejectReason::kBadDimensions, "batch_size " + std::to_string(s.batch_size));
   if (s.sequence_length < 2 || s.sequence_length > l.max_sequence_length)
-    return Reject(RejectReason::kBadDimensions, "sequence_length " + std::to_string(s.sequence_length));
+    return Reject(RejectReason::kBadDimensions,
+                  "sequence_length " + std::to_string(s.sequence_length));
   APPRENTICE_CHECK(CheckDim("obs_dim", s.obs_dim, l.obs_dim, l.max_dim));
   APPRENTICE_CHECK(CheckDim("act_dim", s.act_dim, l.act_dim, l.max_dim));
   const uint64_t b = s.batch_size, rows = s.sequence_length, steps = s.sequence_length - 1;
@@ -229,10 +255,11 @@ std::optional<Rejection> CheckContent(const SampleReply& s, const ValidationLimi
   if (s.behaviour_log_probs._length != 0)
     APPRENTICE_CHECK(CheckLength("behaviour_log_probs", s.behaviour_log_probs._length, b * steps));
   for (uint32_t len : View(s.lengths))
-    if (len == 0 || len > steps) return Reject(RejectReason::kBadField, "sequence length out of range");
-  if (!AllFinite(s.probabilities) || !AllFinite(s.importance_weights) || !AllFinite(s.observations) ||
-      !AllFinite(s.actions) || !AllFinite(s.rewards) || !AllFinite(s.dense_rewards) ||
-      !AllFinite(s.behaviour_log_probs))
+    if (len == 0 || len > steps)
+      return Reject(RejectReason::kBadField, "sequence length out of range");
+  if (!AllFinite(s.probabilities) || !AllFinite(s.importance_weights) ||
+      !AllFinite(s.observations) || !AllFinite(s.actions) || !AllFinite(s.rewards) ||
+      !AllFinite(s.dense_rewards) || !AllFinite(s.behaviour_log_probs))
     return Reject(RejectReason::kNonFinite, "sample reply holds NaN or infinity");
   for (float p : View(s.probabilities))
     if (p < 0.0f || p > 1.0f) return Reject(RejectReason::kBadField, "probability outside [0, 1]");
@@ -273,8 +300,8 @@ std::optional<Rejection> CheckContent(const LearnerStats& s, const ValidationLim
 }
 
 std::optional<Rejection> CheckContent(const ActorStats& s, const ValidationLimits&) {
-  if (!Finite(s.env_steps_per_s) || !Finite(s.mean_dense_return) ||
-      !Finite(s.mean_sparse_return) || !Finite(s.publish_wait_s))
+  if (!Finite(s.env_steps_per_s) || !Finite(s.mean_dense_return) || !Finite(s.mean_sparse_return) ||
+      !Finite(s.publish_wait_s))
     return Reject(RejectReason::kNonFinite, "actor stats not finite");
   return CheckNamedValues(s.extra);
 }

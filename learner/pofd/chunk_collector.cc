@@ -7,19 +7,22 @@
 
 namespace apprentice::learner::pofd {
 
-ChunkView OwnedChunk::View() const {
-  ChunkView v;
-  v.stream = stream;
+replay::ChunkView OwnedChunk::View() const {
+  replay::ChunkView v;
+  v.sender_id = stream;
   v.env_index = env_index;
   v.episode_id = episode_id;
   v.policy_version = policy_version;
-  v.steps = steps;
+  v.obs_dim = obs_dim;
+  v.act_dim = act_dim;
+  v.num_steps = static_cast<uint32_t>(steps);
+  v.evaluation = evaluation;
   v.observations = obs;
   v.actions = act;
   v.rewards = rew;
   v.dense_rewards = dense;
-  v.log_probs = logp;
-  v.flags = flags;
+  v.behaviour_log_probs = logp;
+  v.step_flags = flags;
   v.boundary_steps = boundaries;
   v.boundary_next_observations = boundary_next;
   return v;
@@ -63,6 +66,8 @@ void ChunkCollector::Loop() {
         o.episode_id = c.episode_id;
         o.policy_version = c.policy_version;
         o.evaluation = c.evaluation;
+        o.obs_dim = c.obs_dim;
+        o.act_dim = c.act_dim;
         o.steps = static_cast<int>(c.num_steps);
         auto copy = [](auto span, auto& out) { out.assign(span.begin(), span.end()); };
         copy(dds::View(c.observations), o.obs);

@@ -28,12 +28,13 @@ struct OwnedChunk {
   std::string stream;
   uint32_t env_index = 0;
   uint64_t episode_id = 0, policy_version = 0;
+  uint32_t obs_dim = 0, act_dim = 0;
   bool evaluation = false;
   int steps = 0;
   std::vector<float> obs, act, rew, dense, logp, boundary_next;
   std::vector<uint8_t> flags;
   std::vector<uint32_t> boundaries;
-  ChunkView View() const;
+  replay::ChunkView View() const;  // points into this chunk
 };
 
 struct CollectorCounters {

@@ -59,9 +59,9 @@ void LocalRollouts::Collect(const OnPolicyAgent& agent, uint64_t version, int st
       c.rew.push_back(static_cast<float>(r.reward));
       c.dense.push_back(static_cast<float>(r.dense_reward));
       c.logp.push_back(logp[e]);
-      c.flags.push_back(static_cast<uint8_t>((first_[e] ? kFirst : 0) |
-                                             (r.terminated ? kTerminated : 0) |
-                                             (r.truncated ? kTruncated : 0)));
+      c.flags.push_back(static_cast<uint8_t>((first_[e] ? replay::step_flags::kFirst : 0) |
+                                             (r.terminated ? replay::step_flags::kTerminated : 0) |
+                                             (r.truncated ? replay::step_flags::kTruncated : 0)));
       dense_[e] += r.dense_reward;
       sparse_[e] += r.reward;
       first_[e] = ended;
@@ -82,18 +82,20 @@ void LocalRollouts::Collect(const OnPolicyAgent& agent, uint64_t version, int st
   }
   for (int e = 0; e < k; ++e) {
     const Chunk& c = chunks[e];
-    ChunkView v;
-    v.stream = "local";
+    replay::ChunkView v;
+    v.sender_id = "local";
     v.env_index = static_cast<uint32_t>(e);
     v.episode_id = c.episode;
     v.policy_version = version;
-    v.steps = t_max;
+    v.obs_dim = static_cast<uint32_t>(n);
+    v.act_dim = static_cast<uint32_t>(m);
+    v.num_steps = static_cast<uint32_t>(t_max);
     v.observations = c.obs;
     v.actions = c.act;
     v.rewards = c.rew;
     v.dense_rewards = c.dense;
-    v.log_probs = c.logp;
-    v.flags = c.flags;
+    v.behaviour_log_probs = c.logp;
+    v.step_flags = c.flags;
     v.boundary_steps = c.boundaries;
     v.boundary_next_observations = c.boundary_next;
     batch.Append(v);

@@ -20,34 +20,17 @@
 #include <vector>
 
 #include "core/nets/tensor.h"
+#include "core/replay/chunk_view.h"
 
 namespace apprentice::learner::pofd {
-
-// Step flags, as proto/trajectory.idl (kStepFirst 1, kStepTerminated 2, kStepTruncated 4).
-inline constexpr uint8_t kFirst = 1, kTerminated = 2, kTruncated = 4;
-
-struct ChunkView {
-  std::string stream;  // e.g. the sender id: chunks of one stream arrive in order
-  uint32_t env_index = 0;
-  uint64_t episode_id = 0;
-  uint64_t policy_version = 0;
-  int steps = 0;
-  std::span<const float> observations;   // steps × obs_dim
-  std::span<const float> actions;        // steps × act_dim
-  std::span<const float> rewards;        // steps
-  std::span<const float> dense_rewards;  // steps
-  std::span<const float> log_probs;      // steps (behaviour policy)
-  std::span<const uint8_t> flags;        // steps
-  std::span<const uint32_t> boundary_steps;
-  std::span<const float> boundary_next_observations;  // boundary_steps.size() × obs_dim
-};
 
 class RolloutBatch {
  public:
   RolloutBatch(int obs_dim = 0, int act_dim = 0) : obs_dim_(obs_dim), act_dim_(act_dim) {}
   void Clear();
   // Throws Error(kInvalidArgument) on inconsistent lengths (a validated chunk never has them).
-  void Append(const ChunkView& chunk);
+  // Needs behaviour log-probs; chunk.obs_dim / act_dim are not read (the batch has its own).
+  void Append(const replay::ChunkView& chunk);
 
   size_t size() const { return rewards_.size(); }
   int obs_dim() const { return obs_dim_; }

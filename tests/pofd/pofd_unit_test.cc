@@ -18,24 +18,28 @@
 namespace apprentice::learner::pofd {
 namespace {
 
+using replay::step_flags::kFirst;
+using replay::step_flags::kTerminated;
+using replay::step_flags::kTruncated;
+
 // A hand-made chunk of one env: obs are 1-d (obs[t] = t), rewards given, flags given; boundaries
 // at every episode end and at the last step, with bootstrap observations 100 + t.
 struct Chunk {
   std::vector<float> obs, act, rew, dense, logp, boot;
   std::vector<uint8_t> flags;
   std::vector<uint32_t> bounds;
-  ChunkView View(const std::string& stream, uint64_t episode) const {
-    ChunkView v;
-    v.stream = stream;
+  replay::ChunkView View(std::string_view stream, uint64_t episode) const {
+    replay::ChunkView v;
+    v.sender_id = stream;
     v.episode_id = episode;
     v.policy_version = 1;
-    v.steps = static_cast<int>(rew.size());
+    v.num_steps = static_cast<uint32_t>(rew.size());
     v.observations = obs;
     v.actions = act;
     v.rewards = rew;
     v.dense_rewards = dense;
-    v.log_probs = logp;
-    v.flags = flags;
+    v.behaviour_log_probs = logp;
+    v.step_flags = flags;
     v.boundary_steps = bounds;
     v.boundary_next_observations = boot;
     return v;

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "core/replay/chunk_view.h"
 #include "proto/trajectory.h"
-#include "replay_server/trajectory.h"
 #include "tests/replay/test_util.h"
 
 namespace apprentice::replay::fake {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/demos/dataset.h"
-#include "replay_server/trajectory.h"
+#include "core/replay/chunk_view.h"
 
 namespace apprentice::replay::testing {
 
@@ -52,8 +52,7 @@ struct OwnedChunk {
 // the chunk to its end flag (kTerminated or kTruncated); the step after an end is kFirst.
 // first: whether step 0 starts an episode.
 inline OwnedChunk MakeChunk(uint32_t obs_dim, uint32_t act_dim, uint32_t steps, float start,
-                            bool first = true,
-                            std::vector<std::pair<uint32_t, uint8_t>> ends = {},
+                            bool first = true, std::vector<std::pair<uint32_t, uint8_t>> ends = {},
                             uint64_t policy_version = 0) {
   OwnedChunk c;
   c.obs_dim = obs_dim;
