@@ -1,12 +1,15 @@
 # The learner: common infrastructure (sampling with prefetch, weights and stats publication,
 # checkpoint files), the off-policy actor–critic family in ddpgfd/, the on-policy family in
 # pofd/, and the thin process main.
+# What both families publish the same way, linked by both (pofd/ is built next).
+apprentice_library(apprentice_learner_common
+  SOURCES weights_publisher.cc
+  DEPS apprentice_nets apprentice_dds)
 add_subdirectory(pofd)
 apprentice_library(apprentice_learner
   SOURCES
     checkpoint_file.cc
     sample_client.cc
-    weights_publisher.cc
     learner_stats.cc
     ddpgfd/settings.cc
     ddpgfd/targets.cc
@@ -14,6 +17,6 @@ apprentice_library(apprentice_learner
     ddpgfd/sequence_shaping.cc
     ddpgfd/ddpgfd_learner.cc
     learner.cc
-  DEPS apprentice_learner_pofd apprentice_replay_data apprentice_shaping apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
+  DEPS apprentice_learner_common apprentice_learner_pofd apprentice_replay_data apprentice_shaping apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
        Threads::Threads)
 apprentice_executable(apprentice-learner SOURCES main.cc DEPS apprentice_learner CLI11::CLI11)

@@ -1,8 +1,9 @@
 // The learner process's entry point shared by every algorithm: RunLearner() reads `algorithm`
 // and hands the run to that algorithm's loop. Off-policy actor–critic (ddpgfd, ddpg, td3) lives in
 // learner/ddpgfd/; the on-policy POfD learners (pofd-ppo, pofd-trpo, ppo, trpo, gail, bc) plug in
-// here from learner/pofd/ with the same signature. Common parts every loop uses: sample_client
-// (replay sampling with prefetch), weights_publisher, learner_stats, checkpoint_file.
+// here from learner/pofd/ with the same signature. Both loops publish their weights through
+// weights_publisher; the off-policy loop also uses sample_client (replay sampling with
+// prefetch), learner_stats and checkpoint_file.
 #pragma once
 
 #include <string>

@@ -2,9 +2,10 @@
 // a late-joining actor gets the newest at once). The layout text and hash are those of
 // nets::ExportWeights, so actors built from the same core/policy config accept them; the
 // observation normaliser travels with them when the policy normalises observations.
-// Not thread-safe (one writer).
+// Every learner family publishes through it. Not thread-safe (one writer).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -23,6 +24,8 @@ class WeightsPublisher {
   bool Publish(const nets::Parameters& policy, const nets::NormaliserState* obs_stats,
                uint64_t version, uint64_t learner_updates, uint64_t env_steps);
   uint64_t published() const { return published_; }
+  // Waits until every matched actor acknowledged the newest weights; false on timeout.
+  bool WaitForAcks(std::chrono::milliseconds timeout) const { return writer_.WaitForAcks(timeout); }
 
  private:
   dds::Writer<dds::PolicyWeights> writer_;

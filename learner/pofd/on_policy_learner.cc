@@ -25,6 +25,7 @@
 #include "learner/pofd/agent.h"
 #include "learner/pofd/chunk_collector.h"
 #include "learner/pofd/iteration.h"
+#include "learner/weights_publisher.h"
 
 namespace apprentice::learner::pofd {
 namespace {
@@ -42,7 +43,7 @@ class Learner {
         spec_(envs::MakeEnv(config.Get<std::string>("task.name"), config.Section("task"))->spec()),
         agent_(settings_, policy::ReadPolicyConfig(config, spec_), settings_.seed),
         run_config_(node),
-        weights_writer_(node),
+        weights_(node, settings_.algorithm),
         stats_writer_(node),
         control_(node, "learner", &rejects_),
         batch_(spec_.obs_dim, spec_.act_dim),
@@ -123,7 +124,7 @@ class Learner {
     if (collector_) collector_->Close();
     PublishStats();
     Checkpoint();
-    weights_writer_.WaitForAcks(std::chrono::seconds(1));
+    weights_.WaitForAcks(std::chrono::seconds(1));
     spdlog::info(
         "learner stopping: {} iterations, policy v{}, {} env steps, {} stale chunks dropped",
         counters_.iterations, counters_.policy_version, counters_.env_steps,
@@ -217,30 +218,10 @@ class Learner {
   }
 
   void PublishWeights() {
-    const nets::FlatWeights flat = nets::ExportWeights(agent_.policy().parameters());
-    values_ = flat.values;
-    layout_ = flat.layout;
-    dds::PolicyWeights msg{};
-    msg.version = counters_.policy_version;
-    dds::SetString(msg.algorithm, settings_.algorithm);
-    msg.layout_hash = flat.layout_hash;
-    msg.layout = layout_.data();
-    dds::Borrow(msg.parameters, values_);
-    const nets::NormaliserState norm = agent_.normaliser().state();
-    if (agent_.normalises() && norm.count > 0) {
-      mean_ = norm.mean;
-      var_ = norm.var;
-      msg.obs_count = norm.count;
-    } else {
-      mean_.clear();
-      var_.clear();
-      msg.obs_count = 0;
-    }
-    dds::Borrow(msg.obs_mean, mean_);
-    dds::Borrow(msg.obs_var, var_);
-    msg.learner_updates = agent_.updates();
-    msg.env_steps = counters_.env_steps;
-    if (weights_writer_.Write(msg) == dds::WriteResult::kOk) ++published_;
+    nets::NormaliserState norm;
+    if (agent_.normalises()) norm = agent_.normaliser().state();
+    weights_.Publish(agent_.policy().parameters(), agent_.normalises() ? &norm : nullptr,
+                     counters_.policy_version, agent_.updates(), counters_.env_steps);
   }
 
   void PublishStats() {
@@ -278,7 +259,7 @@ class Learner {
         {"overflow_chunks", static_cast<double>(cc.overflow_chunks)},
         {"ignored_chunks", static_cast<double>(cc.ignored_chunks)},
         {"rejected_samples", static_cast<double>(rejects_.Total())},
-        {"weights_published", static_cast<double>(published_)},
+        {"weights_published", static_cast<double>(weights_.published())},
         {"nonfinite_updates", static_cast<double>(nonfinite_)},
         {"paused", paused_ ? 1.0 : 0.0},
     };
@@ -349,7 +330,7 @@ class Learner {
   OnPolicyAgent agent_;
   dds::RejectCounters rejects_;
   runtime::RunConfigPublisher run_config_;
-  dds::Writer<dds::PolicyWeights> weights_writer_;
+  WeightsPublisher weights_;
   dds::Writer<dds::LearnerStats> stats_writer_;
   runtime::ControlListener control_;
   std::unique_ptr<ChunkCollector> collector_;
@@ -366,11 +347,9 @@ class Learner {
   double mean_bonus_ = 0, lambda1_ = 0, mean_lag_ = 0, mean_training_reward_ = 0,
          mean_dense_reward_ = 0;
   double wait_s_ = 0;
-  uint64_t discriminator_version_ = 0, published_ = 0, nonfinite_ = 0;
+  uint64_t discriminator_version_ = 0, nonfinite_ = 0;
   bool paused_ = false, warned_stale_ = false, shaped_ = false;
   Clock::time_point start_, last_checkpoint_, last_batch_ = Clock::now();
-  std::vector<float> values_, mean_, var_;
-  std::string layout_;
   std::vector<dds::NamedValue> extra_;
 };
 
