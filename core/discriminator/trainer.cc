@@ -7,6 +7,7 @@
 #include "core/common/error.h"
 #include "core/nets/losses.h"
 #include "core/nets/serialisation.h"
+#include "core/nets/state_payload.h"
 
 namespace apprentice::discriminator {
 
@@ -165,20 +166,9 @@ std::string DiscriminatorTrainer::SaveState() const {
   PayloadWriter w;
   w.Put<uint64_t>(updates_);
   w.Put<uint64_t>(added_);
-  const nets::FlatWeights flat = nets::ExportWeights(model_.net().parameters());
-  w.PutBytes(flat.layout);
-  w.Put<uint64_t>(flat.layout_hash);
-  w.PutVector(flat.values);
-  const nets::OptimiserState opt = adam_.SaveState();
-  w.PutBytes(opt.kind);
-  w.PutBytes(opt.layout);
-  w.Put<uint64_t>(opt.layout_hash);
-  w.Put<int64_t>(opt.step);
-  w.PutVector(opt.values);
-  const nets::NormaliserState norm = model_.normaliser().state();
-  w.PutVector(norm.mean);
-  w.PutVector(norm.var);
-  w.Put<double>(norm.count);
+  nets::PutWeights(w, model_.net().parameters());
+  nets::PutOptimiserState(w, adam_.SaveState());
+  nets::PutNormaliserState(w, model_.normaliser().state());
   return w.str();
 }
 
@@ -186,20 +176,9 @@ void DiscriminatorTrainer::LoadState(std::string_view payload, const std::string
   PayloadReader r(payload, source);
   const uint64_t updates = r.Get<uint64_t>();
   const uint64_t added = r.Get<uint64_t>();
-  nets::FlatWeights flat;
-  flat.layout = r.GetBytes();
-  flat.layout_hash = r.Get<uint64_t>();
-  r.GetVector(flat.values);
-  nets::OptimiserState opt;
-  opt.kind = r.GetBytes();
-  opt.layout = r.GetBytes();
-  opt.layout_hash = r.Get<uint64_t>();
-  opt.step = r.Get<int64_t>();
-  r.GetVector(opt.values);
-  nets::NormaliserState norm;
-  r.GetVector(norm.mean);
-  r.GetVector(norm.var);
-  norm.count = r.Get<double>();
+  const nets::FlatWeights flat = nets::GetWeights(r);
+  const nets::OptimiserState opt = nets::GetOptimiserState(r);
+  const nets::NormaliserState norm = nets::GetNormaliserState(r);
   if (!r.done())
     throw Error(ErrorCode::kCorrupt, source + ": trailing bytes in the discriminator state");
   nets::ImportWeights(flat, model_.net().parameters());

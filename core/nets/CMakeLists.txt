@@ -4,5 +4,5 @@ apprentice_library(apprentice_nets
   SOURCES
     layout.cc parameters.cc activations.cc mlp.cc
     deterministic_policy.cc gaussian_policy.cc critic.cc discriminator.cc
-    losses.cc optimiser.cc serialisation.cc normaliser.cc conjugate_gradient.cc
+    losses.cc optimiser.cc serialisation.cc state_payload.cc normaliser.cc conjugate_gradient.cc
   DEPS apprentice_common apprentice_eigen fmt::fmt)

@@ -9,6 +9,7 @@
 #include "core/nets/conjugate_gradient.h"
 #include "core/nets/losses.h"
 #include "core/nets/serialisation.h"
+#include "core/nets/state_payload.h"
 
 namespace apprentice::learner::pofd {
 namespace {
@@ -29,39 +30,6 @@ const nets::GaussianPolicySpec& GaussianSpec(const policy::PolicyConfig& c) {
 }
 
 bool AllFinite(const nets::Parameters& p) { return p.values().allFinite(); }
-
-void PutOptimiser(PayloadWriter& w, const nets::OptimiserState& s) {
-  w.PutBytes(s.kind);
-  w.PutBytes(s.layout);
-  w.Put<uint64_t>(s.layout_hash);
-  w.Put<int64_t>(s.step);
-  w.PutVector(s.values);
-}
-
-nets::OptimiserState GetOptimiser(PayloadReader& r) {
-  nets::OptimiserState s;
-  s.kind = r.GetBytes();
-  s.layout = r.GetBytes();
-  s.layout_hash = r.Get<uint64_t>();
-  s.step = r.Get<int64_t>();
-  r.GetVector(s.values);
-  return s;
-}
-
-void PutWeights(PayloadWriter& w, const nets::Parameters& p) {
-  const nets::FlatWeights f = nets::ExportWeights(p);
-  w.PutBytes(f.layout);
-  w.Put<uint64_t>(f.layout_hash);
-  w.PutVector(f.values);
-}
-
-nets::FlatWeights GetWeights(PayloadReader& r) {
-  nets::FlatWeights f;
-  f.layout = r.GetBytes();
-  f.layout_hash = r.Get<uint64_t>();
-  r.GetVector(f.values);
-  return f;
-}
 
 }  // namespace
 
@@ -364,26 +332,20 @@ UpdateReport OnPolicyAgent::BcUpdate(int updates) {
 std::string OnPolicyAgent::SaveState() const {
   PayloadWriter w;
   w.Put<uint64_t>(updates_);
-  PutWeights(w, policy_.parameters());
-  PutWeights(w, value_.parameters());
-  PutOptimiser(w, policy_adam_.SaveState());
-  PutOptimiser(w, value_adam_.SaveState());
-  const nets::NormaliserState s = normaliser_.state();
-  w.PutVector(s.mean);
-  w.PutVector(s.var);
-  w.Put<double>(s.count);
+  nets::PutWeights(w, policy_.parameters());
+  nets::PutWeights(w, value_.parameters());
+  nets::PutOptimiserState(w, policy_adam_.SaveState());
+  nets::PutOptimiserState(w, value_adam_.SaveState());
+  nets::PutNormaliserState(w, normaliser_.state());
   return w.str();
 }
 
 void OnPolicyAgent::LoadState(std::string_view payload, const std::string& source) {
   PayloadReader r(payload, source);
   const uint64_t updates = r.Get<uint64_t>();
-  const nets::FlatWeights pw = GetWeights(r), vw = GetWeights(r);
-  const nets::OptimiserState po = GetOptimiser(r), vo = GetOptimiser(r);
-  nets::NormaliserState ns;
-  r.GetVector(ns.mean);
-  r.GetVector(ns.var);
-  ns.count = r.Get<double>();
+  const nets::FlatWeights pw = nets::GetWeights(r), vw = nets::GetWeights(r);
+  const nets::OptimiserState po = nets::GetOptimiserState(r), vo = nets::GetOptimiserState(r);
+  const nets::NormaliserState ns = nets::GetNormaliserState(r);
   if (!r.done()) throw Error(ErrorCode::kCorrupt, source + ": trailing bytes in the learner state");
   nets::ImportWeights(pw, policy_.parameters());
   nets::ImportWeights(vw, value_.parameters());

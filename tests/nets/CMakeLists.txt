@@ -1,6 +1,6 @@
 apprentice_test(nets_test
   SOURCES gradient_check.cc mlp_test.cc heads_test.cc losses_test.cc optimiser_test.cc
-          serialisation_test.cc normaliser_test.cc
+          serialisation_test.cc state_payload_test.cc normaliser_test.cc
   DEPS apprentice_nets LABELS unit TIMEOUT 120)
 
 # The benchmark behind scripts/bench.sh nets (not a test: it takes ~30 s and needs a quiet core).
