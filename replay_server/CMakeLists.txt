@@ -6,7 +6,6 @@ apprentice_library(apprentice_replay
     prioritized_selector.cc
     uniform_selector.cc
     beta_schedule.cc
-    chunk_validation.cc
     step_storage.cc
     rate_limiter.cc
     table.cc

@@ -1,5 +1,7 @@
 #include "replay_server/queue_table.h"
 
+#include <limits>
+
 #include "core/common/error.h"
 
 namespace apprentice::replay {
@@ -8,9 +10,9 @@ namespace {
 StorageLayout QueueLayout(const QueueOptions& o) {
   if (o.max_chunk_steps == 0 || o.max_chunk_steps > o.capacity || o.max_sequence_length < 2 ||
       o.max_batch_size == 0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "queue table '" + o.name + "': need 1 <= max_chunk_steps <= capacity, "
-                "max_sequence_length >= 2, max_batch_size >= 1");
+    throw Error(ErrorCode::kInvalidArgument, "queue table '" + o.name +
+                                                 "': need 1 <= max_chunk_steps <= capacity, "
+                                                 "max_sequence_length >= 2, max_batch_size >= 1");
   }
   StorageLayout l;
   l.obs_dim = o.obs_dim;
@@ -34,7 +36,10 @@ QueueTable::~QueueTable() { Close(); }
 InsertResult QueueTable::Insert(const ChunkView& chunk) {
   InsertResult result;
   std::optional<ChunkRejection> bad =
-      ValidateChunk(chunk, options_.obs_dim, options_.act_dim, options_.max_chunk_steps);
+      ValidateChunk(chunk, {.obs_dim = options_.obs_dim,
+                            .act_dim = options_.act_dim,
+                            .max_dim = std::numeric_limits<uint32_t>::max(),  // exact dims
+                            .max_steps = options_.max_chunk_steps});
   if (!bad && chunk.evaluation && !options_.accept_evaluation_chunks) {
     bad = ChunkRejection{RejectReason::kEvaluation, "evaluation chunk"};
   }
@@ -77,11 +82,10 @@ Status QueueTable::Sample(const SampleSpec& spec, uint64_t policy_version, uint3
       spec.sequence_length < 2 || spec.sequence_length > options_.max_sequence_length ||
       spec.min_demo_fraction != 0.0f) {
     ++stats_.bad_requests;
-    return fail(Status::kBadRequest, "queue: batch_size in [1, " +
-                                         std::to_string(options_.max_batch_size) +
-                                         "], sequence_length in [2, " +
-                                         std::to_string(options_.max_sequence_length) +
-                                         "], no demo fraction");
+    return fail(Status::kBadRequest,
+                "queue: batch_size in [1, " + std::to_string(options_.max_batch_size) +
+                    "], sequence_length in [2, " + std::to_string(options_.max_sequence_length) +
+                    "], no demo fraction");
   }
   auto ready = [&] {
     if (closed_) return true;
@@ -92,8 +96,8 @@ Status QueueTable::Sample(const SampleSpec& spec, uint64_t policy_version, uint3
     ++stats_.rate_limiter_waits;
     if (!cv_.wait_for(lock, spec.timeout, ready)) {
       ++stats_.not_ready;
-      return fail(Status::kNotReady, "not ready: no fresh steps for policy version " +
-                                         std::to_string(policy_version));
+      return fail(Status::kNotReady,
+                  "not ready: no fresh steps for policy version " + std::to_string(policy_version));
     }
   }
   if (closed_) return fail(Status::kClosed, "queue closed");

@@ -1,18 +1,19 @@
 #include "replay_server/replay_service.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
 
-#include <spdlog/spdlog.h>
-
 #include "core/common/error.h"
 #include "core/common/logging.h"
-#include "core/demos/reader.h"
-#include "core/envs/registry.h"
+#include "core/dds/chunk_view.h"
 #include "core/dds/reader.h"
 #include "core/dds/sequence.h"
 #include "core/dds/writer.h"
+#include "core/demos/reader.h"
+#include "core/envs/registry.h"
 #include "replay_server/checkpoint.h"
 
 namespace apprentice::replay {
@@ -28,19 +29,24 @@ TableOptions TableOptionsFrom(const Config& c, const std::string& name, uint32_t
   o.selector = name == "uniform" ? "uniform" : "prioritized";
   o.obs_dim = od;
   o.act_dim = ad;
-  o.capacity = c.Get<uint64_t>("capacity", o.capacity, {"agent steps kept (FIFO eviction; demos extra)", 1});
+  o.capacity =
+      c.Get<uint64_t>("capacity", o.capacity, {"agent steps kept (FIFO eviction; demos extra)", 1});
   o.alpha = c.Get<double>("alpha", o.alpha, {"PER exponent α (0: uniform)", 0, 1});
-  o.beta0 = c.Get<double>("beta0", o.beta0, {"importance-weight exponent β at the start (annealed to 1)", 0, 1});
+  o.beta0 = c.Get<double>("beta0", o.beta0,
+                          {"importance-weight exponent β at the start (annealed to 1)", 0, 1});
   o.beta_anneal_batches = c.Get<uint64_t>("beta_anneal_batches", o.beta_anneal_batches,
                                           {"batches over which β rises linearly to 1"});
-  o.max_priority = c.Get<double>("max_priority", o.max_priority,
-                                 {"largest priority an update may set (larger ones are counted and dropped)"});
+  o.max_priority =
+      c.Get<double>("max_priority", o.max_priority,
+                    {"largest priority an update may set (larger ones are counted and dropped)"});
   o.initial_priority = c.Get<double>("initial_priority", o.initial_priority,
                                      {"priority of a new step before the learner updates it", 0});
-  o.demo_bonus = c.Get<double>("demo_bonus", o.demo_bonus, {"ε_D added to demonstration priorities", 0});
+  o.demo_bonus =
+      c.Get<double>("demo_bonus", o.demo_bonus, {"ε_D added to demonstration priorities", 0});
   o.max_chunk_steps = c.Get<uint32_t>("max_chunk_steps", o.max_chunk_steps,
                                       {"longest accepted trajectory chunk (steps)", 1});
-  o.max_batch_size = c.Get<uint32_t>("max_batch_size", o.max_batch_size, {"largest sample request (sequences)", 1});
+  o.max_batch_size = c.Get<uint32_t>("max_batch_size", o.max_batch_size,
+                                     {"largest sample request (sequences)", 1});
   o.max_sequence_length = c.Get<uint32_t>("max_sequence_length", o.max_sequence_length,
                                           {"longest sampled sequence (n-step + 1 rows)", 1});
   o.accept_evaluation_chunks =
@@ -65,33 +71,16 @@ dds::ValidationLimits Limits(const ReplayServiceConfig& c) {
   return l;
 }
 
-ChunkView ViewOf(const dds::TrajectoryChunk& s) {
-  ChunkView v;
-  v.sender_id = dds::GetString(s.header.sender_id);
-  v.env_index = s.env_index;
-  v.episode_id = s.episode_id;
-  v.policy_version = s.policy_version;
-  v.obs_dim = s.obs_dim;
-  v.act_dim = s.act_dim;
-  v.num_steps = s.num_steps;
-  v.evaluation = s.evaluation;
-  v.observations = dds::View(s.observations);
-  v.actions = dds::View(s.actions);
-  v.rewards = dds::View(s.rewards);
-  v.dense_rewards = dds::View(s.dense_rewards);
-  v.behaviour_log_probs = dds::View(s.behaviour_log_probs);
-  v.step_flags = dds::View(s.step_flags);
-  v.boundary_steps = dds::View(s.boundary_steps);
-  v.boundary_next_observations = dds::View(s.boundary_next_observations);
-  return v;
-}
-
 apprentice_msg_SampleStatus WireStatus(Status s) {
   switch (s) {
-    case Status::kOk: return apprentice_msg_SAMPLE_OK;
-    case Status::kNotReady: return apprentice_msg_SAMPLE_NOT_READY;
-    case Status::kClosed: return apprentice_msg_SAMPLE_SHUTTING_DOWN;
-    default: return apprentice_msg_SAMPLE_BAD_REQUEST;
+    case Status::kOk:
+      return apprentice_msg_SAMPLE_OK;
+    case Status::kNotReady:
+      return apprentice_msg_SAMPLE_NOT_READY;
+    case Status::kClosed:
+      return apprentice_msg_SAMPLE_SHUTTING_DOWN;
+    default:
+      return apprentice_msg_SAMPLE_BAD_REQUEST;
   }
 }
 
@@ -102,7 +91,8 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
   ReplayServiceConfig c;
   // Dimensions: the task's (task.name through the env registry) unless replay.obs_dim/act_dim
   // name them; both given and different is a config error (every chunk would be rejected).
-  const std::string task_name = config.Get<std::string>("task.name", "", {"task (core/envs/registry.h)"});
+  const std::string task_name =
+      config.Get<std::string>("task.name", "", {"task (core/envs/registry.h)"});
   uint32_t task_obs = 0, task_act = 0;
   if (!task_name.empty()) {
     const std::unique_ptr<envs::Env> env = envs::MakeEnv(task_name, config.Section("task"));
@@ -117,10 +107,11 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
       }
       return from_task;
     }
-    const uint32_t v = r.Get<uint32_t>(key, {"dimension of the stored vectors (default: the task's)", 1});
+    const uint32_t v =
+        r.Get<uint32_t>(key, {"dimension of the stored vectors (default: the task's)", 1});
     if (from_task != 0 && v != from_task) {
-      throw Error(ErrorCode::kConfig, config.source() + ": field 'replay." + key + "': " +
-                                          std::to_string(v) + " disagrees with task '" +
+      throw Error(ErrorCode::kConfig, config.source() + ": field 'replay." + key +
+                                          "': " + std::to_string(v) + " disagrees with task '" +
                                           task_name + "' (" + std::to_string(from_task) + ")");
     }
     return v;
@@ -129,22 +120,25 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
   c.act_dim = dim("act_dim", task_act);
   c.task = r.Get<std::string>("task", task_name, {"task name the demonstrations must carry"});
   // Demonstrations: the run's demos.path, replay.demos overriding it.
-  c.demos_path = r.Get<std::string>("demos", config.Get<std::string>("demos.path", ""),
-                                    {"demonstrations to seed the tables with (default: demos.path)"});
+  c.demos_path =
+      r.Get<std::string>("demos", config.Get<std::string>("demos.path", ""),
+                         {"demonstrations to seed the tables with (default: demos.path)"});
   // Checkpoint: <run.dir>/checkpoints/replay.ckpt (run.dir defaults to runs/<run.name>);
   // replay.checkpoint.path overrides it, and an explicit "" turns checkpoints off.
   if (r.Has("checkpoint.path")) {
-    c.checkpoint_path = r.Get<std::string>("checkpoint.path", KeyDoc{"checkpoint file (\"\": none)"});
+    c.checkpoint_path =
+        r.Get<std::string>("checkpoint.path", KeyDoc{"checkpoint file (\"\": none)"});
   } else {
     const std::string run_name = config.Get<std::string>("run.name", "");
     const std::string run_dir =
         config.Get<std::string>("run.dir", run_name.empty() ? "" : "runs/" + run_name);
     if (!run_dir.empty()) c.checkpoint_path = run_dir + "/checkpoints/replay.ckpt";
   }
-  c.max_request_wait = milliseconds(
-      r.Get<int64_t>("max_request_wait_ms", 1000, {"cap on how long a sample request may wait", 1}));
+  c.max_request_wait = milliseconds(r.Get<int64_t>(
+      "max_request_wait_ms", 1000, {"cap on how long a sample request may wait", 1}));
   c.checkpoint_every_s =
-      r.Get<double>("checkpoint.every_s", 300.0, {"seconds between checkpoints (<= 0: signal, command, exit only)"});
+      r.Get<double>("checkpoint.every_s", 300.0,
+                    {"seconds between checkpoints (<= 0: signal, command, exit only)"});
   c.chunk_backlog = r.Get<int>("chunk_backlog", c.chunk_backlog,
                                {"chunks the DDS reader holds while the rate limiter waits", 1});
   const uint64_t run_seed = config.Get<uint64_t>("run.seed", 1);
@@ -152,8 +146,10 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
     const std::string key = std::string("tables.") + name;
     const bool enabled = r.Get<bool>(key + ".enabled", std::string(name) == "prioritized",
                                      {"serve this table (prioritized is on by default)"});
-    // A disabled table's fields are still read (and checked), so disabling it keeps the config valid.
-    TableOptions table = TableOptionsFrom(r.Section(key), name, c.obs_dim, c.act_dim, run_seed ^ Fnv1a64(name));
+    // A disabled table's fields are still read (and checked), so disabling it keeps the config
+    // valid.
+    TableOptions table =
+        TableOptionsFrom(r.Section(key), name, c.obs_dim, c.act_dim, run_seed ^ Fnv1a64(name));
     if (enabled) c.tables.push_back(std::move(table));
   }
   const Config q = r.Section("tables.queue");
@@ -162,11 +158,12 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
   c.queue.act_dim = c.act_dim;
   {
     c.queue.capacity = q.Get<uint64_t>("capacity", c.queue.capacity, {"steps the queue holds", 1});
-    c.queue.max_chunk_steps =
-        q.Get<uint32_t>("max_chunk_steps", c.queue.max_chunk_steps, {"longest accepted chunk (steps)", 1});
-    c.queue.max_batch_size = q.Get<uint32_t>("max_batch_size", c.queue.max_batch_size, {"largest request", 1});
-    c.queue.max_sequence_length =
-        q.Get<uint32_t>("max_sequence_length", c.queue.max_sequence_length, {"longest sequence", 1});
+    c.queue.max_chunk_steps = q.Get<uint32_t>("max_chunk_steps", c.queue.max_chunk_steps,
+                                              {"longest accepted chunk (steps)", 1});
+    c.queue.max_batch_size =
+        q.Get<uint32_t>("max_batch_size", c.queue.max_batch_size, {"largest request", 1});
+    c.queue.max_sequence_length = q.Get<uint32_t>(
+        "max_sequence_length", c.queue.max_sequence_length, {"longest sequence", 1});
   }
   return c;
 }
@@ -229,8 +226,8 @@ void ReplayService::WriteCheckpointNow() {
   std::error_code ec;
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
   if (ec) {
-    throw Error(ErrorCode::kIo, "replay checkpoint: cannot create " + parent.string() + ": " +
-                                    ec.message());
+    throw Error(ErrorCode::kIo,
+                "replay checkpoint: cannot create " + parent.string() + ": " + ec.message());
   }
   WriteCheckpoint(config_.checkpoint_path, states);
   spdlog::info("checkpoint written to {} in {:.3f} s", config_.checkpoint_path,
@@ -263,7 +260,7 @@ void ReplayService::ChunkLoop() {
   while (running_) {
     if (!reader.Wait(milliseconds(100))) continue;
     reader.TakeValid(validator, [&](const dds::TrajectoryChunk& s) {
-      const ChunkView view = ViewOf(s);  // points into the loan: no copy before storage
+      const ChunkView view = dds::ViewOf(s);  // points into the loan: no copy before storage
       for (auto& t : tables_) {
         // Wait as long as the rate limiter holds inserts back (Stop() closes the tables, which
         // ends the wait): blocking here fills the chunk reader, and DDS flow control then makes
@@ -272,7 +269,8 @@ void ReplayService::ChunkLoop() {
         InsertResult r;
         do {
           r = t->Insert(view, std::chrono::minutes(5));
-        } while (running_ && r.status == Status::kRejected && r.reason == RejectReason::kRateLimited);
+        } while (running_ && r.status == Status::kRejected &&
+                 r.reason == RejectReason::kRateLimited);
       }
       if (queue_) queue_->Insert(view);
     });
@@ -294,8 +292,7 @@ void ReplayService::RequestLoop() {
     reader.Take([&](const dds::SampleRequest& s) {
       if (validator.Accept(s)) {
         pending.push_back(s);  // plain struct with bounded strings: safe to copy
-      } else if (dds::GetString(s.header.run_id) == node_.run_id() &&
-                 validator.last_rejection() &&
+      } else if (dds::GetString(s.header.run_id) == node_.run_id() && validator.last_rejection() &&
                  validator.last_rejection()->reason != dds::RejectReason::kDuplicate &&
                  validator.last_rejection()->reason != dds::RejectReason::kOutOfOrder &&
                  validator.last_rejection()->reason != dds::RejectReason::kStaleSender) {
@@ -362,8 +359,9 @@ void ReplayService::PriorityLoop() {
     // Rejected updates are counted in the stats (<table>.invalid_priority_updates) and logged at
     // most every 10 s.
     if (invalid_priorities > logged && std::chrono::steady_clock::now() >= next_log) {
-      spdlog::warn("dropped {} priority updates (unknown keys; non-finite, negative or above max_priority)",
-                   invalid_priorities - logged);
+      spdlog::warn(
+          "dropped {} priority updates (unknown keys; non-finite, negative or above max_priority)",
+          invalid_priorities - logged);
       logged = invalid_priorities;
       next_log = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     }

@@ -60,11 +60,16 @@ const TableOptions& CheckOptions(const TableOptions& o) {
 
 const char* StatusName(Status status) {
   switch (status) {
-    case Status::kOk: return "ok";
-    case Status::kNotReady: return "not ready";
-    case Status::kBadRequest: return "bad request";
-    case Status::kClosed: return "closed";
-    case Status::kRejected: return "rejected";
+    case Status::kOk:
+      return "ok";
+    case Status::kNotReady:
+      return "not ready";
+    case Status::kBadRequest:
+      return "bad request";
+    case Status::kClosed:
+      return "closed";
+    case Status::kRejected:
+      return "rejected";
   }
   return "unknown";
 }
@@ -109,16 +114,17 @@ InsertResult Table::Insert(const ChunkView& chunk, std::chrono::milliseconds tim
     return result;
   };
   std::optional<ChunkRejection> bad =
-      ValidateChunk(chunk, options_.obs_dim, options_.act_dim, options_.max_chunk_steps);
+      ValidateChunk(chunk, {.obs_dim = options_.obs_dim,
+                            .act_dim = options_.act_dim,
+                            .max_dim = std::numeric_limits<uint32_t>::max(),  // exact dims
+                            .max_steps = options_.max_chunk_steps});
   if (!bad && chunk.evaluation && !options_.accept_evaluation_chunks) {
     bad = ChunkRejection{RejectReason::kEvaluation, "evaluation chunk"};
   }
   std::unique_lock lock(mu_);
   if (bad) return reject(bad->reason, bad->message);
   const uint64_t steps = chunk.num_steps;
-  auto admitted = [&] {
-    return closed_ || limiter_.CanInsert(storage_->agent_size(), steps);
-  };
+  auto admitted = [&] { return closed_ || limiter_.CanInsert(storage_->agent_size(), steps); };
   if (!admitted()) {
     ++stats_.rate_limiter_waits;
     const auto start = Clock::now();
@@ -219,8 +225,8 @@ Status Table::Sample(const SampleSpec& spec, SampleBatch* out, std::string* mess
     const uint64_t key = storage_->KeyOfSlot(slot);
     const double w = selector_->Weight(slot);
     const bool demo = storage_->IsDemoKey(key);
-    const double p = (demo && demo_draws > 0 ? share_demo * w / mass_demo : 0.0) +
-                     share_all * w / mass_all;
+    const double p =
+        (demo && demo_draws > 0 ? share_demo * w / mass_demo : 0.0) + share_all * w / mass_all;
     out->keys[i] = key;
     out->probabilities[i] = static_cast<float>(p);
     out->importance_weights[i] = static_cast<float>(std::pow(p / p_min, -beta));
@@ -231,8 +237,8 @@ Status Table::Sample(const SampleSpec& spec, SampleBatch* out, std::string* mess
     seq.actions = out->actions.data() + size_t{i} * n * ad;
     seq.rewards = out->rewards.data() + size_t{i} * n;
     seq.dense_rewards = out->dense_rewards.data() + size_t{i} * n;
-    seq.log_probs = options_.store_log_probs ? out->behaviour_log_probs.data() + size_t{i} * n
-                                             : nullptr;
+    seq.log_probs =
+        options_.store_log_probs ? out->behaviour_log_probs.data() + size_t{i} * n : nullptr;
     seq.flags = out->step_flags.data() + size_t{i} * n;
     out->lengths[i] = static_cast<uint32_t>(storage_->ReadSequence(key, n, seq));
   }
@@ -320,22 +326,22 @@ void Table::Restore(const TableState& state) {
   auto storage = std::make_unique<StepStorage>(LayoutFor(options_, s.demo_count));
   storage->Restore(s);
   if (state.weights.size() != storage->size()) {
-    throw Error(ErrorCode::kCorrupt, "replay table '" + options_.name +
-                                         "' checkpoint: one weight per step expected");
+    throw Error(ErrorCode::kCorrupt,
+                "replay table '" + options_.name + "' checkpoint: one weight per step expected");
   }
   auto selector = MakeSelector(storage->num_slots());
   // Weights are p^α of the checkpoint's α; re-express them for this table's α.
   const bool prioritized = options_.selector == "prioritized";
-  const double exponent = (prioritized && state.options.selector == "prioritized" &&
-                           state.options.alpha > 0.0)
-                              ? options_.alpha / state.options.alpha
-                              : 1.0;
+  const double exponent =
+      (prioritized && state.options.selector == "prioritized" && state.options.alpha > 0.0)
+          ? options_.alpha / state.options.alpha
+          : 1.0;
   size_t i = 0;
   auto put = [&](uint64_t key) {
     const double w = state.weights[i++];
     if (!std::isfinite(w) || w <= 0.0) {
-      throw Error(ErrorCode::kCorrupt, "replay table '" + options_.name +
-                                           "' checkpoint: non-positive selection weight");
+      throw Error(ErrorCode::kCorrupt,
+                  "replay table '" + options_.name + "' checkpoint: non-positive selection weight");
     }
     // The selector takes priorities: invert its ^α (exact up to float rounding).
     const double as_weight = std::pow(w, exponent);

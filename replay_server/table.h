@@ -24,9 +24,9 @@
 #include <string>
 
 #include "core/demos/dataset.h"
+#include "core/replay/chunk_validation.h"
 #include "core/replay/sample_batch.h"
 #include "replay_server/beta_schedule.h"
-#include "replay_server/chunk_validation.h"
 #include "replay_server/rate_limiter.h"
 #include "replay_server/selector.h"
 #include "replay_server/step_storage.h"

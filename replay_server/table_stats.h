@@ -7,32 +7,32 @@
 #include <cstdint>
 #include <string>
 
-#include "replay_server/chunk_validation.h"
+#include "core/replay/chunk_validation.h"
 
 namespace apprentice::replay {
 
 struct TableStats {
   std::string name;
-  uint64_t size = 0;          // live steps, demos included
+  uint64_t size = 0;  // live steps, demos included
   uint64_t demo_count = 0;
-  uint64_t capacity = 0;      // agent capacity
-  uint64_t total_inserts = 0; // agent steps ever inserted
+  uint64_t capacity = 0;       // agent capacity
+  uint64_t total_inserts = 0;  // agent steps ever inserted
   uint64_t chunks_inserted = 0;
-  uint64_t chunks_linked = 0; // chunks that continued their stream's previous chunk
-  uint64_t evicted = 0;       // agent steps evicted (FIFO) or consumed/dropped (queue)
-  uint64_t stale_dropped = 0; // queue: steps dropped by the policy-lag filter
-  uint64_t total_samples = 0; // sequences served
+  uint64_t chunks_linked = 0;  // chunks that continued their stream's previous chunk
+  uint64_t evicted = 0;        // agent steps evicted (FIFO) or consumed/dropped (queue)
+  uint64_t stale_dropped = 0;  // queue: steps dropped by the policy-lag filter
+  uint64_t total_samples = 0;  // sequences served
   uint64_t batches = 0;
-  uint64_t not_ready = 0;     // sample calls that timed out
+  uint64_t not_ready = 0;  // sample calls that timed out
   uint64_t bad_requests = 0;
-  uint64_t rate_limiter_waits = 0;     // insert or sample calls that had to wait
-  double rate_limiter_wait_s = 0.0;    // total time spent waiting
-  uint64_t priority_updates = 0;       // keys whose priority was applied
-  uint64_t evicted_key_updates = 0;    // updates for keys no longer held (ignored)
+  uint64_t rate_limiter_waits = 0;        // insert or sample calls that had to wait
+  double rate_limiter_wait_s = 0.0;       // total time spent waiting
+  uint64_t priority_updates = 0;          // keys whose priority was applied
+  uint64_t evicted_key_updates = 0;       // updates for keys no longer held (ignored)
   uint64_t invalid_priority_updates = 0;  // unknown keys; non-finite, negative or > max_priority
-  double weight_mean = 0.0;   // mean selection weight p^α over live items
-  double priority_max = 0.0;  // largest raw priority seen (new items get it)
-  double beta = 1.0;          // β of the next batch
+  double weight_mean = 0.0;               // mean selection weight p^α over live items
+  double priority_max = 0.0;              // largest raw priority seen (new items get it)
+  double beta = 1.0;                      // β of the next batch
   double rate_limiter_diff = 0.0;
   std::array<uint64_t, kNumRejectReasons> rejects{};
   uint64_t total_rejects() const {

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <span>
 
+#include "core/dds/chunk_view.h"
 #include "core/dds/sequence.h"
+#include "core/replay/chunk_validation.h"
 #include "core/replay/step_flags.h"
 
 namespace apprentice::dds {
@@ -137,47 +139,30 @@ std::optional<Rejection> SequenceTracker::Check(const Header& header) {
   return nullopt;
 }
 
-std::optional<Rejection> CheckContent(const TrajectoryChunk& s, const ValidationLimits& l) {
-  if (s.num_steps == 0 || s.num_steps > l.max_chunk_steps)
-    return Reject(RejectReason::kBadDimensions, "num_steps " + std::to_string(s.num_steps) +
-                                                    " outside [1, " +
-                                                    std::to_string(l.max_chunk_steps) + "]");
-  APPRENTICE_CHECK(CheckDim("obs_dim", s.obs_dim, l.obs_dim, l.max_dim));
-  APPRENTICE_CHECK(CheckDim("act_dim", s.act_dim, l.act_dim, l.max_dim));
-  const uint64_t t = s.num_steps;
-  APPRENTICE_CHECK(CheckLength("observations", s.observations._length, t * s.obs_dim));
-  APPRENTICE_CHECK(CheckLength("actions", s.actions._length, t * s.act_dim));
-  APPRENTICE_CHECK(CheckLength("rewards", s.rewards._length, t));
-  APPRENTICE_CHECK(CheckLength("dense_rewards", s.dense_rewards._length, t));
-  APPRENTICE_CHECK(CheckLength("step_flags", s.step_flags._length, t));
-  if (s.behaviour_log_probs._length != 0)
-    APPRENTICE_CHECK(CheckLength("behaviour_log_probs", s.behaviour_log_probs._length, t));
-  const auto boundaries = View(s.boundary_steps);
-  APPRENTICE_CHECK(CheckLength("boundary_next_observations", s.boundary_next_observations._length,
-                               boundaries.size() * uint64_t{s.obs_dim}));
-  if (boundaries.empty() || boundaries.back() != t - 1)
-    return Reject(RejectReason::kBadField, "boundary_steps must end with the last step");
-  const auto flags = View(s.step_flags);
-  size_t next = 0;
-  for (uint32_t step = 0; step < t; ++step) {
-    const bool listed = next < boundaries.size() && boundaries[next] == step;
-    if (next < boundaries.size() && boundaries[next] < step)
-      return Reject(RejectReason::kBadField, "boundary_steps not strictly increasing");
-    const bool ends = (flags[step] & replay::step_flags::kEnd) != 0;
-    if (ends && !listed)
-      return Reject(RejectReason::kBadField,
-                    "episode end at step " + std::to_string(step) + " missing from boundary_steps");
-    if ((flags[step] & ~replay::step_flags::kWireMask) != 0)
-      return Reject(RejectReason::kBadField, "unknown step flag bits");
-    if (listed) ++next;
+// The chunk's content is checked by the one chunk validation (core/replay/chunk_validation.h);
+// its reasons map onto this layer's.
+RejectReason TopicReason(replay::RejectReason reason) {
+  switch (reason) {
+    case replay::RejectReason::kEmpty:
+    case replay::RejectReason::kTooLong:
+    case replay::RejectReason::kDims:
+      return RejectReason::kBadDimensions;
+    case replay::RejectReason::kSizes:
+      return RejectReason::kLengthMismatch;
+    case replay::RejectReason::kNonFinite:
+      return RejectReason::kNonFinite;
+    default:
+      return RejectReason::kBadField;  // flags, boundaries
   }
-  if (next != boundaries.size())
-    return Reject(RejectReason::kBadField, "boundary_steps not strictly increasing");
-  if (!AllFinite(s.observations) || !AllFinite(s.actions) || !AllFinite(s.rewards) ||
-      !AllFinite(s.dense_rewards) || !AllFinite(s.behaviour_log_probs) ||
-      !AllFinite(s.boundary_next_observations))
-    return Reject(RejectReason::kNonFinite, "trajectory chunk holds NaN or infinity");
-  return nullopt;
+}
+
+std::optional<Rejection> CheckContent(const TrajectoryChunk& s, const ValidationLimits& l) {
+  const auto bad = replay::ValidateChunk(ViewOf(s), {.obs_dim = l.obs_dim,
+                                                     .act_dim = l.act_dim,
+                                                     .max_dim = l.max_dim,
+                                                     .max_steps = l.max_chunk_steps});
+  if (!bad) return nullopt;
+  return Reject(TopicReason(bad->reason), bad->message);
 }
 
 std::optional<Rejection> CheckContent(const EpisodeResult& s, const ValidationLimits&) {

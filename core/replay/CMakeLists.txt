@@ -1,5 +1,5 @@
 # The replay data as every process sees it, without DDS: the step flags and the view of a
-# trajectory chunk (TrajectoryChunk's mirror) that actors' data arrives in, and the in-memory
-# mirror of a SampleReply (sample_batch.h). The replay server and the learners use them.
-add_library(apprentice_replay_data INTERFACE)
-target_include_directories(apprentice_replay_data INTERFACE ${PROJECT_SOURCE_DIR})
+# trajectory chunk (TrajectoryChunk's mirror) that actors' data arrives in, the one chunk
+# validation, and the in-memory mirror of a SampleReply (sample_batch.h). The DDS layer, the
+# replay server and the learners use them.
+apprentice_library(apprentice_replay_data SOURCES chunk_validation.cc DEPS)

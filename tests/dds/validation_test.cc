@@ -57,6 +57,15 @@ TEST(ChunkValidationTest, EachMalformationHasItsReason) {
   EXPECT_EQ(ReasonOf(CheckContent(b.chunk, l)), RejectReason::kLengthMismatch);
 }
 
+TEST(ChunkValidationTest, EpisodeStartsMustFollowEpisodeEnds) {
+  // The edge runs the same chunk validation as the replay tables, so every receiver (not only
+  // the replay server) drops a chunk whose kFirst flags disagree with its episode ends.
+  testing::ChunkBuilder b;
+  b.Build();
+  b.flags[5] |= apprentice_msg_kStepFirst;  // a new episode without the previous one ending
+  EXPECT_EQ(ReasonOf(CheckContent(b.chunk, HopperLimits())), RejectReason::kBadField);
+}
+
 TEST(ChunkValidationTest, BoundariesInsideChunkNeedTheirNextObservations) {
   testing::ChunkBuilder b;
   b.Build();
@@ -158,7 +167,7 @@ TEST(SequenceTrackerTest, DuplicatesReorderingAndRestarts) {
   EXPECT_FALSE(t.Check(MakeHeader("a", 100, 5)));  // gaps are fine (best-effort topics)
   EXPECT_EQ(ReasonOf(t.Check(MakeHeader("a", 100, 5))), RejectReason::kDuplicate);
   EXPECT_EQ(ReasonOf(t.Check(MakeHeader("a", 100, 3))), RejectReason::kOutOfOrder);
-  EXPECT_FALSE(t.Check(MakeHeader("b", 50, 1)));  // senders are independent
+  EXPECT_FALSE(t.Check(MakeHeader("b", 50, 1)));   // senders are independent
   EXPECT_FALSE(t.Check(MakeHeader("a", 200, 1)));  // a restarted: new incarnation
   EXPECT_EQ(ReasonOf(t.Check(MakeHeader("a", 100, 6))), RejectReason::kStaleSender);
   EXPECT_EQ(t.senders(), 2u);

@@ -1,4 +1,4 @@
-#include "replay_server/chunk_validation.h"
+#include "core/replay/chunk_validation.h"
 
 #include <gtest/gtest.h>
 
@@ -13,14 +13,14 @@ using testing::MakeChunk;
 using testing::OwnedChunk;
 
 RejectReason ReasonOf(const OwnedChunk& c) {
-  auto r = ValidateChunk(c.view(), 3, 2, 100);
+  auto r = ValidateChunk(c.view(), {.obs_dim = 3, .act_dim = 2, .max_steps = 100});
   return r ? r->reason : RejectReason::kCount;
 }
 
 TEST(ChunkValidationTest, AcceptsWellFormedChunks) {
   EXPECT_EQ(ReasonOf(MakeChunk(3, 2, 10, 0)), RejectReason::kCount);
-  EXPECT_EQ(ReasonOf(MakeChunk(3, 2, 10, 0, false, {{3, step_flags::kTerminated},
-                                                    {7, step_flags::kTruncated}})),
+  EXPECT_EQ(ReasonOf(MakeChunk(3, 2, 10, 0, false,
+                               {{3, step_flags::kTerminated}, {7, step_flags::kTruncated}})),
             RejectReason::kCount);
   OwnedChunk c = MakeChunk(3, 2, 4, 0);
   c.log_probs = {-1, -2, -3, -4};
@@ -72,7 +72,7 @@ TEST(ChunkValidationTest, EachMalformationHasItsReason) {
 TEST(ChunkValidationTest, MessagesSayWhere) {
   OwnedChunk c = MakeChunk(3, 2, 5, 0);
   c.actions[7] = std::nanf("");
-  auto r = ValidateChunk(c.view(), 3, 2, 100);
+  auto r = ValidateChunk(c.view(), {.obs_dim = 3, .act_dim = 2, .max_steps = 100});
   ASSERT_TRUE(r);
   EXPECT_NE(r->message.find("actions"), std::string::npos);
   EXPECT_NE(r->message.find("index 7"), std::string::npos);

@@ -86,6 +86,7 @@ inline void Fill(testing::OwnedChunk& c, apprentice_msg_TrajectoryChunk& msg) {
   msg.env_index = c.env_index;
   msg.episode_id = c.episode_id;
   msg.policy_version = c.policy_version;
+  msg.evaluation = c.evaluation;
   auto borrow = [](auto& seq, auto& v) {
     seq._buffer = v.data();
     seq._length = static_cast<uint32_t>(v.size());

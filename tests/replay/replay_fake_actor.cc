@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--obs-dim", obs_dim);
   app.add_option("--act-dim", act_dim);
   app.add_flag("--malformed", malformed,
-               "then 3 chunks the DDS edge rejects and 1 the table rejects (kFlags)");
+               "then 3 chunks the DDS edge rejects and 1 the table rejects (kEvaluation)");
   CLI11_PARSE(app, argc, argv);
   try {
     dds::Node node({0, run, id});
@@ -60,10 +60,10 @@ int main(int argc, char** argv) {
       auto lengths = replay::fake::StreamChunk(actor, 99, 0, 10, obs_dim, act_dim);
       lengths.actions.pop_back();
       publish(lengths);
-      // Well formed for the DDS layer, but a kFirst in mid-episode: the table rejects it.
-      auto flags = replay::fake::StreamChunk(actor, 98, 0, 10, obs_dim, act_dim);
-      flags.flags[5] |= replay::step_flags::kFirst;
-      publish(flags);
+      // Well formed, but an evaluator's chunk: the DDS layer accepts it, the table does not.
+      auto evaluation = replay::fake::StreamChunk(actor, 98, 0, 10, obs_dim, act_dim);
+      evaluation.evaluation = true;
+      publish(evaluation);
     }
     if (!writer.WaitForAcks(20s)) {
       std::fprintf(stderr, "fake actor: chunks not acknowledged\n");

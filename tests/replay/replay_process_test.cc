@@ -156,7 +156,7 @@ TEST_F(ReplayProcessTest, FakeActorToFakeLearner) {
   EXPECT_EQ(s->Reject("dds.non_finite"), 1);
   EXPECT_EQ(s->Reject("dds.bad_dimensions"), 1);
   EXPECT_EQ(s->Reject("dds.length_mismatch"), 1);
-  EXPECT_TRUE(WaitStats([](const Stats& s) { return s.Reject("flags") == 1; }, 5s))
+  EXPECT_TRUE(WaitStats([](const Stats& s) { return s.Reject("evaluation") == 1; }, 5s))
       << "table-level reject not counted";
 
   // 400 < min_size_to_sample 1000: the learner gets NOT_READY, not silence.

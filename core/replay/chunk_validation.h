@@ -1,6 +1,8 @@
-// Content validation of a received trajectory chunk before any table stores it. Header checks
-// (run id, sequence numbers, duplicates) belong to core/dds/validation.h; this is about whether
-// the arrays describe a well-formed piece of trajectory for this table's dimensions.
+// The one content check of a trajectory chunk: whether its arrays describe a well-formed piece
+// of trajectory (lengths, dimensions, finite values, step flags, boundaries). Every receiver of
+// the trajectory topic runs it through core/dds's CheckContent(TrajectoryChunk), and every replay
+// table runs it again on insert (tables are also fed directly, by tests and benchmarks). Header
+// checks (run id, sequence numbers, duplicates) belong to core/dds/validation.h.
 #pragma once
 
 #include <cstdint>
@@ -11,7 +13,9 @@
 
 namespace apprentice::replay {
 
-// Why an insert was rejected; counted per reason in the table stats.
+// Why a chunk was rejected: the validation's reasons, then the reasons only a replay table has
+// (counted per reason in its stats, in this order, in the replay checkpoint too). core/dds maps
+// the validation's reasons onto its own topic-level RejectReason.
 enum class RejectReason : int {
   kEmpty = 0,    // num_steps == 0
   kTooLong,      // num_steps above the table's limit
@@ -34,8 +38,14 @@ struct ChunkRejection {
   std::string message;
 };
 
+struct ChunkLimits {
+  uint32_t obs_dim = 0;  // the dimension a chunk must have; 0: any in [1, max_dim]
+  uint32_t act_dim = 0;
+  uint32_t max_dim = 4096;
+  uint32_t max_steps = 4096;
+};
+
 // nullopt when the chunk is well formed. O(num_steps × (obs_dim + act_dim)).
-std::optional<ChunkRejection> ValidateChunk(const ChunkView& chunk, uint32_t obs_dim,
-                                            uint32_t act_dim, uint32_t max_steps);
+std::optional<ChunkRejection> ValidateChunk(const ChunkView& chunk, const ChunkLimits& limits);
 
 }  // namespace apprentice::replay

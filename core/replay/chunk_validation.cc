@@ -1,4 +1,4 @@
-#include "replay_server/chunk_validation.h"
+#include "core/replay/chunk_validation.h"
 
 #include <cmath>
 #include <span>
@@ -24,40 +24,61 @@ bool AllFinite(std::span<const float> v, size_t* where) {
 
 const char* RejectReasonName(RejectReason reason) {
   switch (reason) {
-    case RejectReason::kEmpty: return "empty";
-    case RejectReason::kTooLong: return "too_long";
-    case RejectReason::kDims: return "dims";
-    case RejectReason::kSizes: return "sizes";
-    case RejectReason::kNonFinite: return "non_finite";
-    case RejectReason::kFlags: return "flags";
-    case RejectReason::kBoundaries: return "boundaries";
-    case RejectReason::kEvaluation: return "evaluation";
-    case RejectReason::kRateLimited: return "rate_limited";
-    case RejectReason::kClosed: return "closed";
-    case RejectReason::kCount: break;
+    case RejectReason::kEmpty:
+      return "empty";
+    case RejectReason::kTooLong:
+      return "too_long";
+    case RejectReason::kDims:
+      return "dims";
+    case RejectReason::kSizes:
+      return "sizes";
+    case RejectReason::kNonFinite:
+      return "non_finite";
+    case RejectReason::kFlags:
+      return "flags";
+    case RejectReason::kBoundaries:
+      return "boundaries";
+    case RejectReason::kEvaluation:
+      return "evaluation";
+    case RejectReason::kRateLimited:
+      return "rate_limited";
+    case RejectReason::kClosed:
+      return "closed";
+    case RejectReason::kCount:
+      break;
   }
   return "unknown";
 }
 
-std::optional<ChunkRejection> ValidateChunk(const ChunkView& c, uint32_t obs_dim, uint32_t act_dim,
-                                            uint32_t max_steps) {
+std::optional<ChunkRejection> ValidateChunk(const ChunkView& c, const ChunkLimits& limits) {
   using std::to_string;
   const size_t t = c.num_steps;
   if (t == 0) return Reject(RejectReason::kEmpty, "chunk has no steps");
-  if (t > max_steps) {
+  if (t > limits.max_steps) {
     return Reject(RejectReason::kTooLong,
-                  "chunk has " + to_string(t) + " steps, limit " + to_string(max_steps));
+                  "chunk has " + to_string(t) + " steps, limit " + to_string(limits.max_steps));
   }
-  if (c.obs_dim != obs_dim || c.act_dim != act_dim) {
-    return Reject(RejectReason::kDims, "chunk dims obs " + to_string(c.obs_dim) + " act " +
-                                           to_string(c.act_dim) + ", table expects obs " +
-                                           to_string(obs_dim) + " act " + to_string(act_dim));
-  }
+  auto bad_dim = [&](const char* field, uint32_t dim,
+                     uint32_t expected) -> std::optional<ChunkRejection> {
+    if (dim == 0 || dim > limits.max_dim) {
+      return Reject(RejectReason::kDims, std::string(field) + " " + to_string(dim) +
+                                             " outside [1, " + to_string(limits.max_dim) + "]");
+    }
+    if (expected != 0 && dim != expected) {
+      return Reject(RejectReason::kDims, std::string(field) + " " + to_string(dim) + ", expected " +
+                                             to_string(expected));
+    }
+    return std::nullopt;
+  };
+  if (auto r = bad_dim("obs_dim", c.obs_dim, limits.obs_dim)) return r;
+  if (auto r = bad_dim("act_dim", c.act_dim, limits.act_dim)) return r;
+  const size_t obs_dim = c.obs_dim, act_dim = c.act_dim;
   auto size_error = [&](const char* field, size_t got, size_t want) {
     return Reject(RejectReason::kSizes, std::string(field) + " has " + to_string(got) +
                                             " values, expected " + to_string(want));
   };
-  if (c.observations.size() != t * obs_dim) return size_error("observations", c.observations.size(), t * obs_dim);
+  if (c.observations.size() != t * obs_dim)
+    return size_error("observations", c.observations.size(), t * obs_dim);
   if (c.actions.size() != t * act_dim) return size_error("actions", c.actions.size(), t * act_dim);
   if (c.rewards.size() != t) return size_error("rewards", c.rewards.size(), t);
   if (c.dense_rewards.size() != t) return size_error("dense_rewards", c.dense_rewards.size(), t);
@@ -67,7 +88,8 @@ std::optional<ChunkRejection> ValidateChunk(const ChunkView& c, uint32_t obs_dim
   if (c.step_flags.size() != t) return size_error("step_flags", c.step_flags.size(), t);
   const size_t nb = c.boundary_steps.size();
   if (c.boundary_next_observations.size() != nb * obs_dim) {
-    return size_error("boundary_next_observations", c.boundary_next_observations.size(), nb * obs_dim);
+    return size_error("boundary_next_observations", c.boundary_next_observations.size(),
+                      nb * obs_dim);
   }
   size_t where = 0;
   const std::pair<const char*, std::span<const float>> floats[] = {
@@ -86,16 +108,17 @@ std::optional<ChunkRejection> ValidateChunk(const ChunkView& c, uint32_t obs_dim
   for (size_t i = 0; i < t; ++i) {
     const uint8_t f = c.step_flags[i];
     if (f & ~step_flags::kWireMask) {
-      return Reject(RejectReason::kFlags, "step " + to_string(i) + " has unknown flag bits " + to_string(f));
+      return Reject(RejectReason::kFlags,
+                    "step " + to_string(i) + " has unknown flag bits " + to_string(f));
     }
     if (i > 0 && (f & step_flags::kFirst) && !(c.step_flags[i - 1] & step_flags::kEnd)) {
-      return Reject(RejectReason::kFlags,
-                    "step " + to_string(i) + " starts an episode but step " + to_string(i - 1) +
-                        " did not end one");
+      return Reject(RejectReason::kFlags, "step " + to_string(i) + " starts an episode but step " +
+                                              to_string(i - 1) + " did not end one");
     }
     if (i > 0 && !(f & step_flags::kFirst) && (c.step_flags[i - 1] & step_flags::kEnd)) {
-      return Reject(RejectReason::kFlags, "step " + to_string(i) + " follows an episode end but is "
-                                                                   "not marked first");
+      return Reject(RejectReason::kFlags, "step " + to_string(i) +
+                                              " follows an episode end but is "
+                                              "not marked first");
     }
   }
   // boundary_steps: strictly increasing, < t, containing every end step and the last step.
@@ -107,14 +130,16 @@ std::optional<ChunkRejection> ValidateChunk(const ChunkView& c, uint32_t obs_dim
     }
     const bool required = (c.step_flags[i] & step_flags::kEnd) || i + 1 == t;
     if (required && !listed) {
-      return Reject(RejectReason::kBoundaries,
-                    "step " + to_string(i) + " ends an episode or the chunk but is not in boundary_steps");
+      return Reject(
+          RejectReason::kBoundaries,
+          "step " + to_string(i) + " ends an episode or the chunk but is not in boundary_steps");
     }
     if (listed) ++b;
   }
   if (b != nb) {
-    return Reject(RejectReason::kBoundaries, "boundary_steps lists a step outside the chunk "
-                                             "or out of order");
+    return Reject(RejectReason::kBoundaries,
+                  "boundary_steps lists a step outside the chunk "
+                  "or out of order");
   }
   return std::nullopt;
 }
