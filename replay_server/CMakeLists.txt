@@ -10,7 +10,6 @@ apprentice_library(apprentice_replay
     rate_limiter.cc
     table.cc
     checkpoint.cc
-    queue_table.cc
   DEPS apprentice_replay_data apprentice_common apprentice_demos Threads::Threads)
 
 # The DDS edge and the process (core/dds and core/runtime are built by now).

@@ -65,7 +65,7 @@ dds::ValidationLimits Limits(const ReplayServiceConfig& c) {
   dds::ValidationLimits l;
   l.obs_dim = c.obs_dim;
   l.act_dim = c.act_dim;
-  uint32_t chunk = c.queue_enabled ? c.queue.max_chunk_steps : 1;
+  uint32_t chunk = 1;
   for (const auto& t : c.tables) chunk = std::max(chunk, t.max_chunk_steps);
   l.max_chunk_steps = chunk;
   return l;
@@ -152,19 +152,6 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
         TableOptionsFrom(r.Section(key), name, c.obs_dim, c.act_dim, run_seed ^ Fnv1a64(name));
     if (enabled) c.tables.push_back(std::move(table));
   }
-  const Config q = r.Section("tables.queue");
-  c.queue_enabled = q.Get<bool>("enabled", false, {"FIFO queue of on-policy trajectories"});
-  c.queue.obs_dim = c.obs_dim;
-  c.queue.act_dim = c.act_dim;
-  {
-    c.queue.capacity = q.Get<uint64_t>("capacity", c.queue.capacity, {"steps the queue holds", 1});
-    c.queue.max_chunk_steps = q.Get<uint32_t>("max_chunk_steps", c.queue.max_chunk_steps,
-                                              {"longest accepted chunk (steps)", 1});
-    c.queue.max_batch_size =
-        q.Get<uint32_t>("max_batch_size", c.queue.max_batch_size, {"largest request", 1});
-    c.queue.max_sequence_length = q.Get<uint32_t>(
-        "max_sequence_length", c.queue.max_sequence_length, {"longest sequence", 1});
-  }
   return c;
 }
 
@@ -184,8 +171,7 @@ ReplayService::ReplayService(dds::Node& node, ReplayServiceConfig config)
   for (const TableOptions& o : config_.tables) {
     tables_.push_back(std::make_unique<Table>(o, have_demos ? &demos : nullptr));
   }
-  if (config_.queue_enabled) queue_ = std::make_unique<QueueTable>(config_.queue);
-  if (tables_.empty() && !queue_) {
+  if (tables_.empty()) {
     throw Error(ErrorCode::kConfig, "replay: no table enabled (replay.tables.*.enabled)");
   }
 }
@@ -209,7 +195,6 @@ void ReplayService::Start() {
 
 void ReplayService::Stop() {
   for (auto& t : tables_) t->Close();
-  if (queue_) queue_->Close();
   running_ = false;
   for (auto& t : threads_) {
     if (t.joinable()) t.join();
@@ -272,7 +257,6 @@ void ReplayService::ChunkLoop() {
         } while (running_ && r.status == Status::kRejected &&
                  r.reason == RejectReason::kRateLimited);
       }
-      if (queue_) queue_->Insert(view);
     });
   }
 }
@@ -320,8 +304,6 @@ void ReplayService::RequestLoop() {
       spec.timeout = std::min(milliseconds(req.timeout_ms), config_.max_request_wait);
       if (req.batch_size == 0) {
         message = bad_index < bad.size() ? bad[bad_index++] : "malformed request";
-      } else if (table_name == "queue" && queue_) {
-        status = queue_->Sample(spec, req.policy_version, req.max_policy_lag, &batch, &message);
       } else if (Table* t = table(table_name)) {
         status = t->Sample(spec, &batch, &message);
       } else {
@@ -387,7 +369,6 @@ void ReplayService::StatsLoop() {
     TableStats total;
     std::vector<TableStats> all;
     for (auto& t : tables_) all.push_back(t->Stats());
-    if (queue_) all.push_back(queue_->Stats());
     std::vector<std::string> names;
     std::vector<double> values;
     auto extra = [&](std::string n, double v) {

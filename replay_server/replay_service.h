@@ -23,7 +23,6 @@
 #include "core/common/config.h"
 #include "core/dds/node.h"
 #include "core/dds/validation.h"
-#include "replay_server/queue_table.h"
 #include "replay_server/table.h"
 
 namespace apprentice::replay {
@@ -31,14 +30,12 @@ namespace apprentice::replay {
 struct ReplayServiceConfig {
   uint32_t obs_dim = 0;
   uint32_t act_dim = 0;
-  std::string task;                        // for messages only
-  std::string demos_path;                  // "" = no demonstrations
-  std::vector<TableOptions> tables;        // "prioritized" and/or "uniform"
-  bool queue_enabled = false;
-  QueueOptions queue;
+  std::string task;                  // for messages only
+  std::string demos_path;            // "" = no demonstrations
+  std::vector<TableOptions> tables;  // "prioritized" and/or "uniform"
   std::chrono::milliseconds max_request_wait{1000};
-  std::string checkpoint_path;             // "" = no checkpoints
-  double checkpoint_every_s = 300.0;       // ≤ 0: only on signal/command
+  std::string checkpoint_path;        // "" = no checkpoints
+  double checkpoint_every_s = 300.0;  // ≤ 0: only on signal/command
   // Trajectory chunks the DDS reader may hold while the rate limiter holds inserts back. Small,
   // so that backpressure reaches the actors at once and the updates-per-env-step ratio holds
   // (with DDS's default 512 an actor ran ~700 chunks ahead of the learner).
@@ -50,7 +47,7 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config);
 
 class ReplayService {
  public:
-  // Builds the tables (loading demos into each non-queue table). Error on bad options or demos.
+  // Builds the tables (loading demos into each). Error on bad options or demos.
   ReplayService(dds::Node& node, ReplayServiceConfig config);
   ~ReplayService();
   ReplayService(const ReplayService&) = delete;
@@ -66,7 +63,6 @@ class ReplayService {
   void RestoreFrom(const std::string& path);
 
   Table* table(const std::string& name);
-  QueueTable* queue() { return queue_.get(); }
   const dds::RejectCounters& dds_rejects() const { return dds_rejects_; }
   uint64_t replies_sent() const { return replies_sent_.load(); }
 
@@ -79,7 +75,6 @@ class ReplayService {
   dds::Node& node_;
   ReplayServiceConfig config_;
   std::vector<std::unique_ptr<Table>> tables_;
-  std::unique_ptr<QueueTable> queue_;
   dds::RejectCounters dds_rejects_;
   std::atomic<bool> running_{false};
   std::atomic<uint64_t> replies_sent_{0};

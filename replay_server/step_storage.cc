@@ -60,7 +60,10 @@ long StepStorage::BoundaryStore::Find(uint64_t owner) const {
   size_t lo = 0, hi = size_;
   while (lo < hi) {
     const size_t mid = (lo + hi) / 2;
-    if (owner_[Pos(mid)] < owner) lo = mid + 1; else hi = mid;
+    if (owner_[Pos(mid)] < owner)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return (lo < size_ && owner_[Pos(lo)] == owner) ? static_cast<long>(lo) : -1;
 }
@@ -144,9 +147,9 @@ void StepStorage::LoadDemos(const demos::DemoDataset& data) {
                     std::to_string(layout_.obs_dim) + " act " + std::to_string(layout_.act_dim));
   }
   if (data.size() > layout_.demo_capacity) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "replay storage: " + std::to_string(data.size()) + " demo rows exceed demo capacity " +
-                    std::to_string(layout_.demo_capacity));
+    throw Error(ErrorCode::kInvalidArgument, "replay storage: " + std::to_string(data.size()) +
+                                                 " demo rows exceed demo capacity " +
+                                                 std::to_string(layout_.demo_capacity));
   }
   demo_count_ = data.size();  // keys of demo rows are their row numbers
   oldest_key_ = next_key_ = demo_count_;
@@ -156,7 +159,8 @@ void StepStorage::LoadDemos(const demos::DemoDataset& data) {
       uint8_t f = step_flags::kDemo;
       if (row == e.begin) f |= step_flags::kFirst;
       if (row + 1 == e.end) {
-        f |= step_flags::kBoundary | (e.terminated ? step_flags::kTerminated : step_flags::kTruncated);
+        f |= step_flags::kBoundary |
+             (e.terminated ? step_flags::kTerminated : step_flags::kTruncated);
         demo_boundaries_.Push(row, data.next_observation(row));
       }
       WriteStep(row, data.observation(row), data.action(row), data.rewards[row],
@@ -171,8 +175,6 @@ void StepStorage::EvictOldest(size_t count) {
   oldest_key_ += count;
   boundaries_.PopOwnersBelow(oldest_key_);
 }
-
-void StepStorage::PopFront(size_t count) { EvictOldest(count); }
 
 AppendResult StepStorage::Append(const ChunkView& c) {
   const size_t t = c.num_steps;
@@ -247,8 +249,7 @@ AppendResult StepStorage::Append(const ChunkView& c) {
   return result;
 }
 
-size_t StepStorage::ReadSequence(uint64_t key, size_t n, const SequenceOut& out,
-                                 bool stop_at_chunk_end) const {
+size_t StepStorage::ReadSequence(uint64_t key, size_t n, const SequenceOut& out) const {
   if (!Contains(key) || n == 0) {
     throw Error(ErrorCode::kInternal, "replay storage: ReadSequence on a dead key or n == 0");
   }
@@ -272,7 +273,7 @@ size_t StepStorage::ReadSequence(uint64_t key, size_t n, const SequenceOut& out,
       const long rec = bs.Find(cur);
       if (rec < 0) throw Error(ErrorCode::kInternal, "replay storage: boundary record missing");
       std::memcpy(next_row, bs.next_obs(static_cast<size_t>(rec)), od * sizeof(float));
-      if ((f & step_flags::kEnd) || len == n || stop_at_chunk_end) break;
+      if ((f & step_flags::kEnd) || len == n) break;
       const uint64_t succ = bs.successor(static_cast<size_t>(rec));
       if (succ == kNoKey || !Contains(succ)) break;
       cur = succ;
@@ -339,10 +340,9 @@ void StepStorage::Restore(const StorageSnapshot& s) {
   const uint64_t agents = s.next_key - s.oldest_key;
   if (s.demo_count > layout_.demo_capacity) Corrupt("more demos than the table's demo capacity");
   if (agents > layout_.capacity) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "replay checkpoint holds " + std::to_string(agents) +
-                    " agent steps, more than the table's capacity " +
-                    std::to_string(layout_.capacity));
+    throw Error(ErrorCode::kInvalidArgument, "replay checkpoint holds " + std::to_string(agents) +
+                                                 " agent steps, more than the table's capacity " +
+                                                 std::to_string(layout_.capacity));
   }
   const size_t n = static_cast<size_t>(s.demo_count + agents);
   if (s.observations.size() != n * od || s.actions.size() != n * ad || s.rewards.size() != n ||
@@ -361,10 +361,10 @@ void StepStorage::Restore(const StorageSnapshot& s) {
   size_t row = 0;
   auto put = [&](uint64_t key) {
     WriteStep(key, &s.observations[row * od], &s.actions[row * ad], s.rewards[row],
-              s.dense_rewards[row], s.log_probs.empty() ? nullptr : &s.log_probs[row],
-              s.flags[row], s.policy_versions[row]);
-    flags_[SlotOf(key)] = log_probs_ ? s.flags[row]
-                                     : static_cast<uint8_t>(s.flags[row] & ~step_flags::kHasLogProb);
+              s.dense_rewards[row], s.log_probs.empty() ? nullptr : &s.log_probs[row], s.flags[row],
+              s.policy_versions[row]);
+    flags_[SlotOf(key)] =
+        log_probs_ ? s.flags[row] : static_cast<uint8_t>(s.flags[row] & ~step_flags::kHasLogProb);
     ++row;
   };
   for (uint64_t k = 0; k < demo_count_; ++k) put(k);
@@ -373,8 +373,10 @@ void StepStorage::Restore(const StorageSnapshot& s) {
   boundaries_.Clear();
   uint64_t previous = 0;
   size_t boundary_flags = 0;
-  for (uint64_t k = 0; k < demo_count_; ++k) boundary_flags += (flags(k) & step_flags::kBoundary) != 0;
-  for (uint64_t k = oldest_key_; k < next_key_; ++k) boundary_flags += (flags(k) & step_flags::kBoundary) != 0;
+  for (uint64_t k = 0; k < demo_count_; ++k)
+    boundary_flags += (flags(k) & step_flags::kBoundary) != 0;
+  for (uint64_t k = oldest_key_; k < next_key_; ++k)
+    boundary_flags += (flags(k) & step_flags::kBoundary) != 0;
   if (boundary_flags != nb) Corrupt("boundary records do not match the boundary steps");
   for (size_t i = 0; i < nb; ++i) {
     const uint64_t owner = s.boundary_owner[i];

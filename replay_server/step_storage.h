@@ -119,16 +119,12 @@ class StepStorage {
   // Appends a chunk that ValidateChunk accepted. Evicts the oldest agent steps when the ring is
   // full (so count ≤ capacity is required). O(steps × row width).
   AppendResult Append(const ChunkView& chunk);
-  // Drops the `count` oldest agent steps (queue consumption). O(count) amortised.
-  void PopFront(size_t count);
 
   // Copies the sequence that starts at live key `key`, following the episode for up to
   // `max_transitions` steps; stops after a terminated or truncated step, or where the stored
   // trajectory ends (newest data, or a chunk whose successor was never linked). Returns the
   // number of transitions written (≥ 1); observation rows 0..length are written.
-  // With stop_at_chunk_end the sequence never follows a chunk link (queue tables).
-  size_t ReadSequence(uint64_t key, size_t max_transitions, const SequenceOut& out,
-                      bool stop_at_chunk_end = false) const;
+  size_t ReadSequence(uint64_t key, size_t max_transitions, const SequenceOut& out) const;
 
   uint8_t flags(uint64_t key) const { return flags_[SlotOf(key)]; }
   uint32_t policy_version(uint64_t key) const { return versions_[SlotOf(key)]; }

@@ -19,8 +19,8 @@ struct TableStats {
   uint64_t total_inserts = 0;  // agent steps ever inserted
   uint64_t chunks_inserted = 0;
   uint64_t chunks_linked = 0;  // chunks that continued their stream's previous chunk
-  uint64_t evicted = 0;        // agent steps evicted (FIFO) or consumed/dropped (queue)
-  uint64_t stale_dropped = 0;  // queue: steps dropped by the policy-lag filter
+  uint64_t evicted = 0;        // agent steps evicted (FIFO)
+  uint64_t stale_dropped = 0;  // always 0: kept for the checkpoint and stats layout
   uint64_t total_samples = 0;  // sequences served
   uint64_t batches = 0;
   uint64_t not_ready = 0;  // sample calls that timed out

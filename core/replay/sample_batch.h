@@ -52,24 +52,6 @@ struct SampleBatch {
     behaviour_log_probs.assign(with_log_probs ? size_t{b} * n : 0, 0.0f);
     step_flags.assign(size_t{b} * n, 0);
   }
-
-  // Keeps the first b ≤ batch_size sequences (a queue may have fewer than asked for).
-  void Truncate(uint32_t b) {
-    const size_t n = sequence_length - 1;
-    batch_size = b;
-    keys.resize(b);
-    probabilities.resize(b);
-    importance_weights.resize(b);
-    is_demo.resize(b);
-    lengths.resize(b);
-    policy_versions.resize(b);
-    observations.resize(size_t{b} * sequence_length * obs_dim);
-    actions.resize(size_t{b} * n * act_dim);
-    rewards.resize(size_t{b} * n);
-    dense_rewards.resize(size_t{b} * n);
-    if (!behaviour_log_probs.empty()) behaviour_log_probs.resize(size_t{b} * n);
-    step_flags.resize(size_t{b} * n);
-  }
 };
 
 }  // namespace apprentice::replay

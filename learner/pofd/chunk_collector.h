@@ -4,6 +4,9 @@
 // and counted at capacity). The training thread then fills a batch with Fill(): chunks whose
 // behaviour version is older than current − max_lag are dropped and counted as stale, evaluation
 // chunks are ignored.
+// This is the one FIFO and staleness filter of on-policy data: the replay server has no queue
+// table, since an on-policy batch is used once and the filter needs the learner's current version
+// when the batch is formed (learner/pofd/README.md).
 // Thread-safety: Fill(), counters() and Close() from one consumer thread; the background thread
 // owns the DDS reader.
 #pragma once

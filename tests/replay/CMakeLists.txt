@@ -1,6 +1,6 @@
 # Replay server tests: one binary per source file of replay_server/.
 foreach(name sum_tree min_tree prioritized_selector uniform_selector beta_schedule
-             chunk_validation step_storage rate_limiter table priority_bounds checkpoint queue_table)
+             chunk_validation step_storage rate_limiter table priority_bounds checkpoint)
   apprentice_test(replay_${name}_test SOURCES ${name}_test.cc DEPS apprentice_replay
     LABELS unit TIMEOUT 60)
 endforeach()

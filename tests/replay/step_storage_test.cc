@@ -24,8 +24,8 @@ StorageLayout Layout(size_t capacity, size_t demo_capacity = 0, bool link = true
 }
 
 struct Seq {
-  explicit Seq(size_t n) : obs((n + 1) * 2, -1.0f), act(n, -1.0f), rew(n, -1.0f), dense(n, -1.0f),
-                           flags(n, 0xff) {}
+  explicit Seq(size_t n)
+      : obs((n + 1) * 2, -1.0f), act(n, -1.0f), rew(n, -1.0f), dense(n, -1.0f), flags(n, 0xff) {}
   SequenceOut out() {
     return {obs.data(), act.data(), rew.data(), dense.data(), nullptr, flags.data()};
   }
@@ -56,8 +56,8 @@ TEST(StepStorageTest, SequenceStopsAtTerminationWithFinalObservation) {
   Seq q(5);
   EXPECT_EQ(s.ReadSequence(2, 5, q.out()), 3u);  // steps 2, 3, 4
   EXPECT_EQ(q.flags[2], step_flags::kTerminated);
-  EXPECT_EQ(q.obs[2 * 3], 5.0f);    // final observation of step 4 (boundary record: g + 1)
-  EXPECT_EQ(q.obs[2 * 4], -1.0f);   // untouched past the length
+  EXPECT_EQ(q.obs[2 * 3], 5.0f);   // final observation of step 4 (boundary record: g + 1)
+  EXPECT_EQ(q.obs[2 * 4], -1.0f);  // untouched past the length
   EXPECT_EQ(q.rew[3], -1.0f);
   // The new episode starts at key 5 with kFirst.
   Seq q2(3);
@@ -77,8 +77,8 @@ TEST(StepStorageTest, TruncationIsKeptApartFromTermination) {
 
 TEST(StepStorageTest, LinkedChunksFormOneEpisode) {
   StepStorage s(Layout(100));
-  auto a = MakeChunk(2, 1, 5, 0);          // steps 0..4, last boundary next obs = 5
-  auto b = MakeChunk(2, 1, 5, 5, false);   // continues: first obs 5
+  auto a = MakeChunk(2, 1, 5, 0);         // steps 0..4, last boundary next obs = 5
+  auto b = MakeChunk(2, 1, 5, 5, false);  // continues: first obs 5
   a.episode_id = b.episode_id = 7;
   // Another environment's chunk in between must not break the link.
   auto other = MakeChunk(2, 1, 3, 100);
@@ -92,10 +92,6 @@ TEST(StepStorageTest, LinkedChunksFormOneEpisode) {
   EXPECT_EQ(s.ReadSequence(2, 6, q.out()), 6u);  // 2, 3, 4 | 5, 6, 7
   for (int k = 0; k <= 6; ++k) EXPECT_EQ(q.obs[2 * k], 2.0f + k) << k;
   EXPECT_EQ(q.rew[5], 7.0f);
-  // The queue mode never follows links.
-  Seq q2(6);
-  EXPECT_EQ(s.ReadSequence(2, 6, q2.out(), /*stop_at_chunk_end=*/true), 3u);
-  EXPECT_EQ(q2.obs[2 * 3], 5.0f);
 }
 
 // A chunk that holds an episode end carries the episode id of its first step; the actor counts
