@@ -9,18 +9,19 @@
 namespace apprentice::nets {
 namespace {
 
-Parameters TwoParams(float a, float b) {
+// A 2 × 3 weight matrix with distinct values.
+Parameters SmallNet() {
   Layout layout;
-  layout.Add("x", 2, 1);
+  layout.Add("w", 2, 3);
   Parameters p(layout);
-  p.values() << a, b;
+  for (int i = 0; i < 6; ++i) p.values()(i) = 0.5f * static_cast<float>(i) - 1.0f;
   return p;
 }
 
 TEST(StatePayloadTest, WeightsOptimiserAndNormaliserRoundTripInOrder) {
-  Parameters p = TwoParams(1.5f, -2.0f);
+  Parameters p = SmallNet();
   Adam adam(p.layout(), {.learning_rate = 0.01f});
-  p.grads() << 0.3f, -0.2f;
+  p.grads().setConstant(0.25f);
   adam.Step(p);
   const NormaliserState norm{{0.5f, 1.0f}, {2.0f, 3.0f}, 7.0};
   PayloadWriter w;
@@ -50,7 +51,7 @@ TEST(StatePayloadTest, WeightsOptimiserAndNormaliserRoundTripInOrder) {
 
 TEST(StatePayloadTest, ATruncatedPayloadIsCorrupt) {
   PayloadWriter w;
-  PutOptimiserState(w, Adam(TwoParams(0, 0).layout(), {}).SaveState());
+  PutOptimiserState(w, Adam(SmallNet().layout(), {}).SaveState());
   const std::string cut = w.str().substr(0, w.str().size() - 3);
   PayloadReader r(cut, "mem");
   EXPECT_THROW(GetOptimiserState(r), Error);
