@@ -60,14 +60,16 @@ double HandNegLogD(double l) { return std::log1p(std::exp(l)); }  // −log(1 �
 
 // The rewards shaping must produce: w·r + λ1·softplus(l(s_bk, a_bk)) for k < lengths[b], the
 // input unchanged past them.
-std::vector<float> HandShaped(const replay::SampleBatch& batch, const std::vector<float>& in, float w, float lambda1) {
+std::vector<float> HandShaped(const replay::SampleBatch& batch, const std::vector<float>& in,
+                              float w, float lambda1) {
   std::vector<float> out = in;
   const uint32_t L = batch.sequence_length, n = L - 1;
   for (uint32_t b = 0; b < batch.batch_size; ++b)
     for (uint32_t k = 0; k < batch.lengths[b]; ++k) {
       const float* s = batch.observations.data() + (size_t{b} * L + k) * kObs;
       const float a = batch.actions[size_t{b} * n + k];
-      out[size_t{b} * n + k] = static_cast<float>(w * in[size_t{b} * n + k] + lambda1 * HandNegLogD(HandLogit(s, a)));
+      out[size_t{b} * n + k] =
+          static_cast<float>(w * in[size_t{b} * n + k] + lambda1 * HandNegLogD(HandLogit(s, a)));
     }
   return out;
 }
@@ -153,8 +155,11 @@ TEST(SequenceShaping, AgentTargetsAndPrioritiesUseTheRewrittenRewards) {
   EXPECT_EQ(calls, 1);
 
   const uint32_t n = batch.sequence_length - 1;
-  for (size_t i = 0; i < hand.rewards.size(); ++i)
-    if (i % n < batch.lengths[i / n]) EXPECT_NEAR(shaped.target_rewards()[i], hand.rewards[i], 1e-5) << i;
+  for (size_t i = 0; i < hand.rewards.size(); ++i) {
+    if (i % n < batch.lengths[i / n]) {
+      EXPECT_NEAR(shaped.target_rewards()[i], hand.rewards[i], 1e-5) << i;
+    }
+  }
   for (uint32_t b = 0; b < s.batch_size; ++b) {
     // Same networks before the update: the targets differ by exactly the shaping of the rewards
     // they sum, y1 by λ1·(−log D) of step 0, yn by Σ_{i<m} γ^i λ1·(−log D) of its steps.
@@ -181,7 +186,9 @@ TEST(SequenceShaping, AgentTargetsAndPrioritiesUseTheRewrittenRewards) {
 TEST(SequenceShaping, LearnerShapingKeys) {
   const auto read = [](const std::string& learner) {
     return ReadDdpgfdSettings(Config::FromString(
-        "run: {name: t}\ntask: {name: inverted-pendulum}\nalgorithm: ddpgfd\nlearner: {" + learner + "}\n", "test.yaml"));
+        "run: {name: t}\ntask: {name: inverted-pendulum}\nalgorithm: ddpgfd\nlearner: {" + learner +
+            "}\n",
+        "test.yaml"));
   };
   EXPECT_FALSE(read("").shaping.uses_discriminator());  // off unless asked for
   const DdpgfdSettings on = read("shaping: {lambda1: 0.2}, discriminator_stale_s: 5");
@@ -189,7 +196,8 @@ TEST(SequenceShaping, LearnerShapingKeys) {
   EXPECT_FLOAT_EQ(on.shaping.At(0).lambda1, 0.2f);
   EXPECT_FLOAT_EQ(on.shaping.At(0).env_weight, 1.0f);
   EXPECT_DOUBLE_EQ(on.discriminator_stale_s, 5.0);
-  const DdpgfdSettings sched = read("shaping: {lambda1: 0.2, schedule: linear, lambda1_final: 0, schedule_steps: 100}");
+  const DdpgfdSettings sched =
+      read("shaping: {lambda1: 0.2, schedule: linear, lambda1_final: 0, schedule_steps: 100}");
   EXPECT_NEAR(sched.shaping.At(50).lambda1, 0.1f, 1e-6);
   try {
     read("shaping: {lambda1: -1}");
