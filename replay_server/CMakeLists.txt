@@ -6,13 +6,11 @@ apprentice_library(apprentice_replay
     prioritized_selector.cc
     uniform_selector.cc
     beta_schedule.cc
-    chunk_validation.cc
     step_storage.cc
     rate_limiter.cc
     table.cc
     checkpoint.cc
-    queue_table.cc
-  DEPS apprentice_common apprentice_demos Threads::Threads)
+  DEPS apprentice_replay_data apprentice_common apprentice_demos Threads::Threads)
 
 # The DDS edge and the process (core/dds and core/runtime are built by now).
 apprentice_library(apprentice_replay_service

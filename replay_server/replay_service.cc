@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "core/common/logging.h"
+#include "core/dds/chunk_view.h"
 #include "core/dds/reader.h"
 #include "core/dds/sequence.h"
 #include "core/dds/writer.h"
@@ -64,31 +65,10 @@ dds::ValidationLimits Limits(const ReplayServiceConfig& c) {
   dds::ValidationLimits l;
   l.obs_dim = c.obs_dim;
   l.act_dim = c.act_dim;
-  uint32_t chunk = c.queue_enabled ? c.queue.max_chunk_steps : 1;
+  uint32_t chunk = 1;
   for (const auto& t : c.tables) chunk = std::max(chunk, t.max_chunk_steps);
   l.max_chunk_steps = chunk;
   return l;
-}
-
-ChunkView ViewOf(const dds::TrajectoryChunk& s) {
-  ChunkView v;
-  v.sender_id = dds::GetString(s.header.sender_id);
-  v.env_index = s.env_index;
-  v.episode_id = s.episode_id;
-  v.policy_version = s.policy_version;
-  v.obs_dim = s.obs_dim;
-  v.act_dim = s.act_dim;
-  v.num_steps = s.num_steps;
-  v.evaluation = s.evaluation;
-  v.observations = dds::View(s.observations);
-  v.actions = dds::View(s.actions);
-  v.rewards = dds::View(s.rewards);
-  v.dense_rewards = dds::View(s.dense_rewards);
-  v.behaviour_log_probs = dds::View(s.behaviour_log_probs);
-  v.step_flags = dds::View(s.step_flags);
-  v.boundary_steps = dds::View(s.boundary_steps);
-  v.boundary_next_observations = dds::View(s.boundary_next_observations);
-  return v;
 }
 
 apprentice_msg_SampleStatus WireStatus(Status s) {
@@ -172,19 +152,6 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
         TableOptionsFrom(r.Section(key), name, c.obs_dim, c.act_dim, run_seed ^ Fnv1a64(name));
     if (enabled) c.tables.push_back(std::move(table));
   }
-  const Config q = r.Section("tables.queue");
-  c.queue_enabled = q.Get<bool>("enabled", false, {"FIFO queue of on-policy trajectories"});
-  c.queue.obs_dim = c.obs_dim;
-  c.queue.act_dim = c.act_dim;
-  {
-    c.queue.capacity = q.Get<uint64_t>("capacity", c.queue.capacity, {"steps the queue holds", 1});
-    c.queue.max_chunk_steps = q.Get<uint32_t>("max_chunk_steps", c.queue.max_chunk_steps,
-                                              {"longest accepted chunk (steps)", 1});
-    c.queue.max_batch_size =
-        q.Get<uint32_t>("max_batch_size", c.queue.max_batch_size, {"largest request", 1});
-    c.queue.max_sequence_length = q.Get<uint32_t>(
-        "max_sequence_length", c.queue.max_sequence_length, {"longest sequence", 1});
-  }
   return c;
 }
 
@@ -204,8 +171,7 @@ ReplayService::ReplayService(dds::Node& node, ReplayServiceConfig config)
   for (const TableOptions& o : config_.tables) {
     tables_.push_back(std::make_unique<Table>(o, have_demos ? &demos : nullptr));
   }
-  if (config_.queue_enabled) queue_ = std::make_unique<QueueTable>(config_.queue);
-  if (tables_.empty() && !queue_) {
+  if (tables_.empty()) {
     throw Error(ErrorCode::kConfig, "replay: no table enabled (replay.tables.*.enabled)");
   }
 }
@@ -251,7 +217,6 @@ void ReplayService::Start() {
 
 void ReplayService::Stop() {
   for (auto& t : tables_) t->Close();
-  if (queue_) queue_->Close();
   running_ = false;
   for (auto& t : threads_) {
     if (t.joinable()) t.join();
@@ -321,7 +286,7 @@ void ReplayService::ChunkLoop() {
 }
 
 void ReplayService::HandleChunk(const dds::TrajectoryChunk& s) {
-  const ChunkView view = ViewOf(s);  // points into the loan: no copy before storage
+  const ChunkView view = dds::ViewOf(s);  // points into the loan: no copy before storage
   for (size_t i = 0; i < tables_.size(); ++i) {
     Table* t = tables_[i].get();
     // Wait as long as the rate limiter holds inserts back (Stop() closes the tables, which
@@ -333,7 +298,6 @@ void ReplayService::HandleChunk(const dds::TrajectoryChunk& s) {
       r = t->Insert(view, std::chrono::minutes(5));
     } while (running_ && r.status == Status::kRejected && r.reason == RejectReason::kRateLimited);
   }
-  if (queue_) queue_->Insert(view);
 }
 
 void ReplayService::RequestLoop() {
@@ -379,8 +343,6 @@ void ReplayService::RequestLoop() {
       spec.timeout = std::min(milliseconds(req.timeout_ms), config_.max_request_wait);
       if (req.batch_size == 0) {
         message = bad_index < bad.size() ? bad[bad_index++] : "malformed request";
-      } else if (table_name == "queue" && queue_) {
-        status = queue_->Sample(spec, req.policy_version, req.max_policy_lag, &batch, &message);
       } else if (Table* t = table(table_name)) {
         status = t->Sample(spec, &batch, &message);
       } else {
@@ -446,7 +408,6 @@ void ReplayService::StatsLoop() {
     TableStats total;
     std::vector<TableStats> all;
     for (auto& t : tables_) all.push_back(t->Stats());
-    if (queue_) all.push_back(queue_->Stats());
     std::vector<std::string> names;
     std::vector<double> values;
     auto extra = [&](std::string n, double v) {

@@ -25,7 +25,6 @@
 #include "core/dds/node.h"
 #include "core/dds/validation.h"
 #include "replay_server/checkpoint.h"
-#include "replay_server/queue_table.h"
 #include "replay_server/table.h"
 
 namespace apprentice::replay {
@@ -36,8 +35,6 @@ struct ReplayServiceConfig {
   std::string task;                  // for messages only
   std::string demos_path;            // "" = no demonstrations
   std::vector<TableOptions> tables;  // "prioritized" and/or "uniform"
-  bool queue_enabled = false;
-  QueueOptions queue;
   std::chrono::milliseconds max_request_wait{1000};
   std::string checkpoint_path;       // "" = no checkpoints
   double checkpoint_every_s = 30.0;  // ≤ 0: only on signal/command
@@ -55,7 +52,7 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config);
 
 class ReplayService {
  public:
-  // Builds the tables (loading demos into each non-queue table). Error on bad options or demos.
+  // Builds the tables (loading demos into each). Error on bad options or demos.
   ReplayService(dds::Node& node, ReplayServiceConfig config);
   ~ReplayService();
   ReplayService(const ReplayService&) = delete;
@@ -73,13 +70,12 @@ class ReplayService {
   void RestoreFrom(const std::string& path);
 
   Table* table(const std::string& name);
-  QueueTable* queue() { return queue_.get(); }
   const dds::RejectCounters& dds_rejects() const { return dds_rejects_; }
   uint64_t replies_sent() const { return replies_sent_.load(); }
 
  private:
   void ChunkLoop();
-  void HandleChunk(const dds::TrajectoryChunk& chunk);  // into every table (and the queue)
+  void HandleChunk(const dds::TrajectoryChunk& chunk);  // into every table
   void RequestLoop();
   void PriorityLoop();
   void StatsLoop();
@@ -87,7 +83,6 @@ class ReplayService {
   dds::Node& node_;
   ReplayServiceConfig config_;
   std::vector<std::unique_ptr<Table>> tables_;
-  std::unique_ptr<QueueTable> queue_;
   std::unique_ptr<CheckpointStore> checkpoints_;
   // With checkpoints: each table's total inserts, in "<checkpoint_path>.tally" (outlives the
   // process).

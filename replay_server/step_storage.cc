@@ -181,8 +181,6 @@ void StepStorage::EvictOldest(size_t count) {
   boundaries_.PopOwnersBelow(oldest_key_);
 }
 
-void StepStorage::PopFront(size_t count) { EvictOldest(count); }
-
 AppendResult StepStorage::Append(const ChunkView& c) {
   const size_t t = c.num_steps;
   if (t == 0 || t > layout_.capacity) {
@@ -257,8 +255,7 @@ AppendResult StepStorage::Append(const ChunkView& c) {
   return result;
 }
 
-size_t StepStorage::ReadSequence(uint64_t key, size_t n, const SequenceOut& out,
-                                 bool stop_at_chunk_end) const {
+size_t StepStorage::ReadSequence(uint64_t key, size_t n, const SequenceOut& out) const {
   if (!Contains(key) || n == 0) {
     throw Error(ErrorCode::kInternal, "replay storage: ReadSequence on a dead key or n == 0");
   }
@@ -282,7 +279,7 @@ size_t StepStorage::ReadSequence(uint64_t key, size_t n, const SequenceOut& out,
       const long rec = bs.Find(cur);
       if (rec < 0) throw Error(ErrorCode::kInternal, "replay storage: boundary record missing");
       std::memcpy(next_row, bs.next_obs(static_cast<size_t>(rec)), od * sizeof(float));
-      if ((f & step_flags::kEnd) || len == n || stop_at_chunk_end) break;
+      if ((f & step_flags::kEnd) || len == n) break;
       const uint64_t succ = bs.successor(static_cast<size_t>(rec));
       if (succ == kNoKey || !Contains(succ)) break;
       cur = succ;

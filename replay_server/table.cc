@@ -118,7 +118,10 @@ InsertResult Table::Insert(const ChunkView& chunk, std::chrono::milliseconds tim
     return result;
   };
   std::optional<ChunkRejection> bad =
-      ValidateChunk(chunk, options_.obs_dim, options_.act_dim, options_.max_chunk_steps);
+      ValidateChunk(chunk, {.obs_dim = options_.obs_dim,
+                            .act_dim = options_.act_dim,
+                            .max_dim = std::numeric_limits<uint32_t>::max(),  // exact dims
+                            .max_steps = options_.max_chunk_steps});
   if (!bad && chunk.evaluation && !options_.accept_evaluation_chunks) {
     bad = ChunkRejection{RejectReason::kEvaluation, "evaluation chunk"};
   }

@@ -1,9 +1,9 @@
 // Counters in a small memory-mapped file, so that they outlive the process that counts: after a
 // kill -9 or a crash, its restarted successor reads what was counted up to the last moment.
 // The replay server counts the steps handed to its tables this way (those inserted or in hand
-// after its last checkpoint are then counted as lost, not silently gone); actors keep their step counts (a restarted actor
-// goes on counting where it stopped). The file lives in the page cache: it survives the process,
-// not a machine crash.
+// after its last checkpoint are then counted as lost, not silently gone); actors keep their step
+// counts (a restarted actor goes on counting where it stopped). The file lives in the page cache:
+// it survives the process, not a machine crash.
 //
 // Layout: an 8-byte magic naming the kind, then `slots` u64 counters. Thread-safety: Set() from
 // one thread per slot (relaxed atomic stores); previous() is fixed at construction.

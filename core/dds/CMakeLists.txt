@@ -8,7 +8,7 @@ configure_file(loopback_profile.h.in ${PROJECT_BINARY_DIR}/generated/core/dds/lo
 
 apprentice_library(apprentice_dds
   SOURCES participant.cc qos.cc node.cc validation.cc security.cc
-  DEPS apprentice_proto apprentice_common)
+  DEPS apprentice_proto apprentice_replay_data apprentice_common)
 target_include_directories(apprentice_dds PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 # Cyclone's DDS Security plugins: Debian ships them outside the default library path.

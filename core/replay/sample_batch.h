@@ -30,7 +30,7 @@ struct SampleBatch {
   std::vector<float> dense_rewards;
   std::vector<float> behaviour_log_probs;  // empty unless the table stores them
   std::vector<uint8_t> step_flags;
-  double beta = 1.0;                       // β used for the importance weights
+  double beta = 1.0;  // β used for the importance weights
 
   // Sizes every array for b sequences and zero-fills (keeps capacity between calls).
   void Resize(uint32_t b, uint32_t seq_len, uint32_t od, uint32_t ad, bool with_log_probs) {
@@ -51,24 +51,6 @@ struct SampleBatch {
     dense_rewards.assign(size_t{b} * n, 0.0f);
     behaviour_log_probs.assign(with_log_probs ? size_t{b} * n : 0, 0.0f);
     step_flags.assign(size_t{b} * n, 0);
-  }
-
-  // Keeps the first b ≤ batch_size sequences (a queue may have fewer than asked for).
-  void Truncate(uint32_t b) {
-    const size_t n = sequence_length - 1;
-    batch_size = b;
-    keys.resize(b);
-    probabilities.resize(b);
-    importance_weights.resize(b);
-    is_demo.resize(b);
-    lengths.resize(b);
-    policy_versions.resize(b);
-    observations.resize(size_t{b} * sequence_length * obs_dim);
-    actions.resize(size_t{b} * n * act_dim);
-    rewards.resize(size_t{b} * n);
-    dense_rewards.resize(size_t{b} * n);
-    if (!behaviour_log_probs.empty()) behaviour_log_probs.resize(size_t{b} * n);
-    step_flags.resize(size_t{b} * n);
   }
 };
 

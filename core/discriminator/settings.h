@@ -31,7 +31,7 @@ struct DiscriminatorSettings {
   uint64_t min_policy_version = 1;  // chunks of older behaviour versions (random warm-up) ignored
   double stats_period_s = 1.0;
   std::string checkpoint_path;  // "" turns checkpoints off
-  double checkpoint_every_s = 300;
+  double checkpoint_every_s = 30;  // small (the discriminator's weights): cheap to write often
   uint64_t max_updates = 0;  // stop after this many updates (0: never)
   uint64_t seed = 1;
   nets::DiscriminatorSpec spec;
