@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 
 #include "core/common/error.h"
 #include "core/common/logging.h"
@@ -260,29 +262,50 @@ void ReplayService::ChunkLoop() {
                                            dds::TopicTraits<dds::TrajectoryChunk>::kKind, qos,
                                            /*max_take=*/8);
   dds::Validator<dds::TrajectoryChunk> validator(node_.run_id(), Limits(config_), &dds_rejects_);
-  // Per table: the training steps handed to it, inserted or rejected or in hand, mirrored into
-  // the tally before they are handled, so that a restarted server can count what died with this
-  // one (in hand or inserted after the last checkpoint).
-  std::vector<uint64_t> handed;
+  // Per table: the training steps received for it (inserted, rejected, in hand, or acknowledged
+  // to the actor and waiting in the reader), mirrored into the tally as soon as they are seen, so
+  // that a restarted server can count what died with this one (received after the last
+  // checkpoint) as lost.
+  std::vector<uint64_t> received;
   for (auto& t : tables_) {
     const TableStats st = t->Stats();
-    handed.push_back(st.total_inserts + st.rejected_steps);
+    received.push_back(st.total_inserts + st.rejected_steps);
+  }
+  std::mutex received_mutex;  // add() runs on this thread and on the arrival counter's
+  auto add = [&](const dds::TrajectoryChunk& c, int sign) {
+    if (!tally_ || c.evaluation) return;
+    std::lock_guard lock(received_mutex);
+    for (size_t i = 0; i < tables_.size(); ++i) {
+      const uint64_t steps = std::min<uint64_t>(c.num_steps, tables_[i]->options().max_chunk_steps);
+      received[i] = sign > 0 ? received[i] + steps : received[i] - std::min(received[i], steps);
+      tally_->Set(i, received[i]);
+    }
+  };
+  // What waits in the reader (acknowledged to the actors, while the rate limiter holds this
+  // thread in an insert) is counted every 20 ms by a thread of its own: without it, a server
+  // killed meanwhile would leave those steps uncounted.
+  std::thread arrivals;
+  if (tally_) {
+    arrivals = std::thread([&] {
+      while (running_) {
+        reader.ReadNew([&](const dds::TrajectoryChunk& c) { add(c, +1); });
+        std::this_thread::sleep_for(milliseconds(20));
+      }
+    });
   }
   while (running_) {
     if (!reader.Wait(milliseconds(100))) continue;
-    reader.TakeValidBatch(validator, [&](std::span<const dds::TrajectoryChunk* const> batch) {
-      if (tally_) {
-        for (size_t i = 0; i < tables_.size(); ++i) {
-          for (const dds::TrajectoryChunk* c : batch) {
-            if (!c->evaluation)
-              handed[i] += std::min<uint64_t>(c->num_steps, tables_[i]->options().max_chunk_steps);
+    reader.TakeValidBatch(
+        validator,
+        [&](std::span<const dds::Reader<dds::TrajectoryChunk>::Taken> batch) {
+          for (const auto& t : batch) {
+            if (!t.seen) add(*t.sample, +1);
           }
-          tally_->Set(i, handed[i]);
-        }
-      }
-      for (const dds::TrajectoryChunk* s : batch) HandleChunk(*s);
-    });
+          for (const auto& t : batch) HandleChunk(*t.sample);
+        },
+        [&](const dds::TrajectoryChunk& rejected) { add(rejected, -1); });
   }
+  if (arrivals.joinable()) arrivals.join();
 }
 
 void ReplayService::HandleChunk(const dds::TrajectoryChunk& s) {

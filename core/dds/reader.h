@@ -77,6 +77,7 @@ class Reader {
                   size_t max_take = 64)
       : topic_name_(topic_name),
         slots_(TopicTraits<T>::Descriptor(), sizeof(T), max_take),
+        peek_slots_(TopicTraits<T>::Descriptor(), sizeof(T), max_take),
         listen_slots_(TopicTraits<T>::Descriptor(), sizeof(T), max_take) {
     QosPtr qos = MakeEndpointQos(kind, options);
     constexpr bool bulk = TopicTraits<T>::kBulk;
@@ -159,16 +160,54 @@ class Reader {
     return accepted;
   }
 
-  // As TakeValid, but hands all the accepted samples of one take to on_batch(span<const T* const>)
-  // at once (valid during the call), for a consumer that must count a batch before handling it.
-  template <typename F>
-  size_t TakeValidBatch(Validator<T>& validator, F&& on_batch) {
+  // As TakeValid, but hands all the accepted samples of one take to on_batch at once, as a span
+  // of {sample, seen} (valid during the call; seen: ReadNew() had already shown it), and the
+  // rejected ones that ReadNew() had shown to on_rejected_seen(const T&): for a consumer that
+  // counts what it receives before handling it.
+  struct Taken {
+    const T* sample;
+    bool seen;
+  };
+  template <typename F, typename G>
+  size_t TakeValidBatch(Validator<T>& validator, F&& on_batch, G&& on_rejected_seen) {
     batch_.clear();
-    Take([&](const T& sample) {
-      if (validator.Accept(sample)) batch_.push_back(&sample);
-    });
-    if (!batch_.empty()) on_batch(std::span<const T* const>(batch_.data(), batch_.size()));
+    const dds_return_t n =
+        CheckDds(dds_take(handle_, slots_.samples(), slots_.infos(), slots_.size(), slots_.size()),
+                 std::string("taking from ") + topic_name_);
+    for (dds_return_t i = 0; i < n; ++i) {
+      const dds_sample_info_t& info = slots_.infos()[i];
+      if (!info.valid_data) continue;
+      const T& sample = *static_cast<const T*>(slots_.sample(i));
+      const bool seen = info.sample_state == DDS_SST_READ;
+      if (validator.Accept(sample)) {
+        batch_.push_back({&sample, seen});
+      } else if (seen) {
+        on_rejected_seen(sample);
+      }
+    }
+    if (!batch_.empty()) on_batch(std::span<const Taken>(batch_.data(), batch_.size()));
     return batch_.size();
+  }
+
+  // Shows on_sample(const T&) the samples that arrived since the last ReadNew() without taking
+  // them (they stay for Take, and keep exerting flow control), from a buffer of its own: it may
+  // run on another thread than Wait/Take, while samples of a Take are still in use. For counting
+  // what the reader holds.
+  template <typename F>
+  size_t ReadNew(F&& on_sample) {
+    size_t shown = 0;
+    for (;;) {
+      const dds_return_t n =
+          CheckDds(dds_read_mask(handle_, peek_slots_.samples(), peek_slots_.infos(),
+                                 peek_slots_.size(), peek_slots_.size(), DDS_NOT_READ_SAMPLE_STATE),
+                   std::string("reading from ") + topic_name_);
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!peek_slots_.infos()[i].valid_data) continue;
+        on_sample(*static_cast<const T*>(peek_slots_.sample(i)));
+        ++shown;
+      }
+      if (n < static_cast<dds_return_t>(peek_slots_.size())) return shown;
+    }
   }
 
   // Calls on_sample(const T&) on Cyclone's receive thread for every sample with data, from now
@@ -250,8 +289,9 @@ class Reader {
   dds_entity_t waitset_ = 0;
   dds_entity_t condition_ = 0;
   dds_entity_t guard_ = 0;
-  detail::SampleSlots slots_;    // Take()
-  std::vector<const T*> batch_;  // TakeValidBatch(): into slots_
+  detail::SampleSlots slots_;       // Take()
+  std::vector<Taken> batch_;        // TakeValidBatch(): into slots_
+  detail::SampleSlots peek_slots_;  // ReadNew()
   std::atomic<bool> closed_{false};
   // Listen(): the callback and its own samples, used by one thread at a time (listen_mutex_).
   detail::SampleSlots listen_slots_;

@@ -10,8 +10,9 @@
 # At the end the actors are paused (apprentice-ctl pause) until what is in transit has settled,
 # and silent loss = the steps the replay server acknowledged to the actors (their
 # steps_published, restarts included: actor_steps_acked) - inserted - rejected - counted as lost
-# to replay restarts (replay_lost, from the server's insert tally): the steps no counter accounts
-# for. Orphans: processes of the run left after the launcher ended. Then a second run whose
+# to replay restarts (replay_lost, from the server's tally of what it received): the acknowledged
+# steps no counter accounts for (a negative difference, steps received that no actor counts as
+# delivered, is printed but is no loss). Orphans: processes of the run left after the launcher ended. Then a second run whose
 # launcher is killed with SIGKILL: its children must be gone within 15 s.
 # Usage: bench.sh faults [WALL_S]
 set -uo pipefail
@@ -99,8 +100,12 @@ build/bin/apprentice-ctl --run "$name" --target actor --timeout 10 pause >/dev/n
 sleep 6  # acknowledgements settle, the replay server inserts what it holds, stats go out twice
 stepped=$(col env_steps) acked=$(col actor_steps_acked) inserted=$(col replay_inserts)
 rejected=$(col replay_rejected_steps) counted_lost=$(col replay_lost)
-silent=$(awk -v a="$acked" -v i="$inserted" -v r="$rejected" -v l="$counted_lost" 'BEGIN { print a - i - r - l }')
-echo "faults: actors stepped $stepped steps, $acked acknowledged by the replay server; it inserted $inserted, rejected $rejected, counted $counted_lost as lost to its restart (measured from the monitor: $replay_lost); unaccounted $silent"
+gap=$(awk -v a="$acked" -v i="$inserted" -v r="$rejected" -v l="$counted_lost" 'BEGIN { print a - i - r - l }')
+# Positive: acknowledged steps gone uncounted (silent loss). Negative: steps the replay server
+# took in that no actor counts as delivered (chunks in flight when an actor was killed, or
+# dropped by an actor after a replay kill, that the server had received nonetheless).
+silent=$(awk -v g="$gap" 'BEGIN { print (g > 0 ? g : 0) }')
+echo "faults: actors stepped $stepped steps, $acked acknowledged by the replay server; it inserted $inserted, rejected $rejected, counted $counted_lost as lost to its restart (measured from the monitor: $replay_lost); acknowledged - accounted = $gap"
 wait "$launcher"
 status=$?
 grep "^RESULT launch" "$log"

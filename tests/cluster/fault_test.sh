@@ -66,10 +66,11 @@ replay=$(pid_of replay)
 kill -STOP "$replay" && sleep 5 && kill -CONT "$replay"
 sleep 3
 # Accounting, with the actors paused so that nothing is in transit: every step the replay server
-# acknowledged was inserted, rejected, or counted as lost to its restart (its tally). What the
-# killed server's DDS reader had acknowledged but not handed out (at most chunk_backlog = 32
-# chunks of 16 steps) is the only gap allowed; a killed actor's chunks may arrive unacknowledged
-# (a negative gap).
+# acknowledged was inserted, rejected, or counted as lost to its restart (its tally, which a
+# thread brings up to date with the reader every 20 ms). Allowed: what a starved counter thread
+# may not have seen (bounded here by the reader's chunk_backlog = 32 chunks of 16 steps), and
+# below zero the chunks a killed actor (or one that gave up after the replay kill) had in flight
+# that arrived nonetheless.
 build/bin/apprentice-ctl --run "$name" --target actor --timeout 10 pause >/dev/null || fail "apprentice-ctl pause failed"
 sleep 5
 acked=$(col actor_steps_acked | cut -d. -f1) inserted=$(col replay_inserts | cut -d. -f1)
