@@ -37,7 +37,8 @@ Actor::Actor(dds::Node& node, const Config& config, ActorIdentity identity)
       identity_(identity),
       envs_(settings_.task, settings_.task_config, settings_.num_envs, settings_.threads),
       policy_(policy::ReadPolicyConfig(config, envs_.spec()), settings_.seed),
-      weights_(node, policy_, &rejects_),
+      weights_(node, policy_, &rejects_,
+               {settings_.learner_id, settings_.max_weights_version_jump}),
       control_(node, "actor", &rejects_),
       chunk_writer_(node, dds::TopicTraits<dds::TrajectoryChunk>::kName,
                     dds::TopicTraits<dds::TrajectoryChunk>::kKind, ChunkQos(settings_)),
@@ -265,7 +266,7 @@ void Actor::PublishStats(bool final) {
   const double blocked_s =
       counters_.blocked_s +
       (blocked_since_ ? std::chrono::duration<double>(Clock::now() - *blocked_since_).count() : 0);
-  const std::pair<const char*, double> values[] = {
+  std::vector<std::pair<std::string, double>> values = {
       {"noise_sigma", noise_.sigma()},
       {"rejected_samples", static_cast<double>(rejects_.Total())},
       {"blocked_s", blocked_s},
@@ -277,7 +278,9 @@ void Actor::PublishStats(bool final) {
       // The counts above go on from an earlier process of this actor: they are totals.
       {"counts_resumed", counters_resumed_ ? 1.0 : 0.0},
   };
-  std::vector<dds::NamedValue> extra(std::size(values));
+  for (auto& v : dds::RejectValues(rejects_)) values.push_back(std::move(v));
+  reject_log_.Maybe(rejects_);
+  std::vector<dds::NamedValue> extra(values.size());
   for (size_t i = 0; i < extra.size(); ++i) {
     dds::SetString(extra[i].name, values[i].first);
     extra[i].value = values[i].second;

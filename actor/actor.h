@@ -32,6 +32,7 @@
 #include "core/common/config.h"
 #include "core/common/persistent_counters.h"
 #include "core/dds/node.h"
+#include "core/dds/reject_log.h"
 #include "core/dds/writer.h"
 #include "core/envs/batched_env.h"
 #include "core/policy/acting_policy.h"
@@ -97,6 +98,7 @@ class Actor {
   envs::BatchedEnv envs_;
   policy::ActingPolicy policy_;
   dds::RejectCounters rejects_;
+  dds::RejectLog reject_log_{"samples"};
   WeightsFollower weights_;
   runtime::ControlListener control_;
   dds::Writer<dds::TrajectoryChunk> chunk_writer_;

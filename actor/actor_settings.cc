@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/runtime/config_check.h"
 
 namespace apprentice::actor {
 namespace {
@@ -48,6 +49,11 @@ ActorSettings ReadActorSettings(const Config& c) {
   s.stats_period_s = c.Get<double>("actor.stats_period_s", 1.0, {"ActorStats period (s)", 1e-3});
   s.eval_episodes = c.Get<int>("evaluator.episodes", 5, {"episodes per evaluation (deterministic policy)", 1});
   s.eval_seed = c.Get<uint64_t>("evaluator.seed", 12345, {"evaluation episode j is seeded with seed + j"});
+  s.learner_id = runtime::ReadDdsTrust(c).learner_id;
+  s.max_weights_version_jump = c.Get<uint64_t>(
+      "actor.max_weights_version_jump", s.max_weights_version_jump,
+      {"weights more than this many versions ahead of the acting ones are rejected (a forged "
+       "huge version would otherwise outrank the learner's for ever; 0: no bound)"});
   return s;
 }
 

@@ -34,6 +34,8 @@ struct ActorSettings {
   double stats_period_s = 1;
   int eval_episodes = 5;
   uint64_t eval_seed = 12345;
+  std::string learner_id = "learner";  // dds.learner_id: the only sender of weights taken
+  uint64_t max_weights_version_jump = 1000000;
 };
 
 // Throws Error(kConfig) naming the field on a bad value.

@@ -1,11 +1,12 @@
 #include "actor/evaluator.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <thread>
 
-#include <spdlog/spdlog.h>
-
 #include "core/common/signals.h"
+#include "core/dds/sequence.h"
 #include "core/envs/registry.h"
 
 namespace apprentice::actor {
@@ -14,7 +15,8 @@ Evaluator::Evaluator(dds::Node& node, const Config& config)
     : settings_(ReadActorSettings(config)),
       env_(envs::MakeEnv(settings_.task, settings_.task_config)),
       policy_(policy::ReadPolicyConfig(config, env_->spec()), settings_.seed),
-      weights_(node, policy_, &rejects_),
+      weights_(node, policy_, &rejects_,
+               {settings_.learner_id, settings_.max_weights_version_jump}),
       control_(node, "evaluator", &rejects_),
       episode_writer_(node),
       stats_writer_(node) {}
@@ -72,6 +74,14 @@ EvaluationRound Evaluator::EvaluateNow() {
   s.mean_dense_return = round.mean_dense_return;
   s.mean_sparse_return = round.mean_sparse_return;
   s.policy_version = round.policy_version;
+  const auto values = dds::RejectValues(rejects_);
+  reject_log_.Maybe(rejects_);
+  std::vector<dds::NamedValue> extra(values.size());
+  for (size_t i = 0; i < extra.size(); ++i) {
+    dds::SetString(extra[i].name, values[i].first);
+    extra[i].value = values[i].second;
+  }
+  dds::Borrow(s.extra, extra);
   stats_writer_.Write(s);
   last_ = round;
   return round;

@@ -12,6 +12,7 @@
 #include "actor/weights_follower.h"
 #include "core/common/config.h"
 #include "core/dds/node.h"
+#include "core/dds/reject_log.h"
 #include "core/dds/writer.h"
 #include "core/envs/env.h"
 #include "core/policy/acting_policy.h"
@@ -41,6 +42,7 @@ class Evaluator {
   std::unique_ptr<envs::Env> env_;
   policy::ActingPolicy policy_;
   dds::RejectCounters rejects_;
+  dds::RejectLog reject_log_{"samples"};
   WeightsFollower weights_;
   runtime::ControlListener control_;
   dds::Writer<dds::EpisodeResult> episode_writer_;

@@ -2,33 +2,60 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
+#include <optional>
+
 #include "core/common/error.h"
 #include "core/dds/sequence.h"
 
 namespace apprentice::actor {
 
-WeightsFollower::WeightsFollower(dds::Node& node, policy::ActingPolicy& policy, dds::RejectCounters* rejects)
+WeightsFollower::WeightsFollower(dds::Node& node, policy::ActingPolicy& policy,
+                                 dds::RejectCounters* rejects, WeightsTrust trust)
     : reader_(node),
-      validator_(node.run_id(),
-                 [&] {
-                   dds::ValidationLimits l;
-                   l.obs_dim = static_cast<uint32_t>(policy.obs_dim());
-                   l.policy_layout_hash = policy.parameters().layout().Hash();
-                   return l;
-                 }(),
-                 rejects),
+      validator_(
+          node.run_id(),
+          [&] {
+            dds::ValidationLimits l;
+            l.obs_dim = static_cast<uint32_t>(policy.obs_dim());
+            l.policy_layout_hash = policy.parameters().layout().Hash();
+            return l;
+          }(),
+          rejects),
+      pin_(trust.learner_id),
+      trust_(std::move(trust)),
       policy_(policy),
       rejects_(rejects) {}
 
 bool WeightsFollower::Poll() {
-  reader_.TakeValid(validator_, [&](const dds::PolicyWeights& w) {
+  std::optional<dds::Rejection> trust_rejection;
+  reader_.TakeWithInfo([&](const dds::PolicyWeights& w, const dds_sample_info_t& info) {
+    // Sender and writer first: a forged header must not advance the learner's sequence numbers.
+    std::optional<dds::Rejection> r = pin_.Check(
+        w.header, info.publication_handle, [&] { return reader_.WriterMatched(pin_.writer()); });
+    const uint64_t acting = std::max(version_, pending_version_);
+    if (!r && trust_.max_version_jump > 0 && acting > 0 && w.version > acting &&
+        w.version - acting > trust_.max_version_jump)
+      r = dds::Rejection{dds::RejectReason::kVersionJump,
+                         "v" + std::to_string(w.version) + " is more than " +
+                             std::to_string(trust_.max_version_jump) + " ahead of v" +
+                             std::to_string(acting)};
+    if (r) {
+      ++rejected_;
+      if (rejects_ != nullptr) rejects_->Add(r->reason);
+      trust_rejection = std::move(r);
+      return;
+    }
+    if (!validator_.Accept(w)) return;
+    pin_.Adopt(w.header, info.publication_handle);
     // Newer: a higher version of the same learner, or any version of a learner that restarted
     // since (a newer incarnation resumes from its checkpoint, whose version may be lower than
     // what the dead learner published last; its weights must still be adopted).
     const uint64_t incarnation = w.header.incarnation;
     const bool newer_learner = incarnation > std::max(incarnation_, pending_incarnation_);
     const bool same_learner = incarnation == std::max(incarnation_, pending_incarnation_);
-    if (!newer_learner && !(same_learner && w.version > std::max(version_, pending_version_))) return;
+    if (!newer_learner && !(same_learner && w.version > std::max(version_, pending_version_)))
+      return;
     if (newer_learner && incarnation_ != 0) {
       spdlog::info("the learner restarted: following its weights from v{}", w.version);
       newest_seen_ = 0;
@@ -45,10 +72,15 @@ bool WeightsFollower::Poll() {
     pending_stats_.var.assign(var.begin(), var.end());
     pending_stats_.count = w.obs_count;
   });
-  const auto last = validator_.last_rejection();
-  if (validator_.rejected() > rejected_logged_) {
-    rejected_logged_ = validator_.rejected();
-    if (last) spdlog::warn("rejected policy weights: {} ({})", dds::RejectReasonName(last->reason), last->detail);
+  const auto last = trust_rejection ? trust_rejection : validator_.last_rejection();
+  const uint64_t rejected = validator_.rejected() + rejected_;
+  const auto now = std::chrono::steady_clock::now();
+  if (rejected > rejected_logged_ && now >= next_log_) {  // at most every 10 s
+    if (last)
+      spdlog::warn("rejected {} policy weights, last: {} ({})", rejected - rejected_logged_,
+                   dds::RejectReasonName(last->reason), last->detail);
+    rejected_logged_ = rejected;
+    next_log_ = now + std::chrono::seconds(10);
   }
   return pending_;
 }

@@ -1,10 +1,17 @@
 // Follows the policy weights topic in two phases, so a caller can finish work done with the old
 // weights first: Poll() (never blocks) stages the newest valid weights whose version is newer
 // than the one acting, or whose learner restarted since (a newer incarnation: a resumed learner
-// may publish a lower version than its predecessor's last); Apply() loads them. Weights of another layout, or malformed ones, are
-// counted and ignored (the old weights keep acting).
+// may publish a lower version than its predecessor's last); Apply() loads them. Weights of another
+// layout, or malformed ones, are counted and ignored (the old weights keep acting).
+//
+// Trust without DDS Security (README, Security): only weights whose sender id is the run's
+// learner (dds.learner_id) and, of the writers claiming it, the one first heard from (a new
+// writer only as a restarted learner: newer start, the old writer gone; core/dds/writer_pin.h)
+// are taken; a version more than max_version_jump ahead of the one acting is rejected, so one
+// forged sample cannot put a version in place that the learner's own never overtake.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,13 +19,20 @@
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
 #include "core/dds/validation.h"
+#include "core/dds/writer_pin.h"
 #include "core/policy/acting_policy.h"
 
 namespace apprentice::actor {
 
+struct WeightsTrust {
+  std::string learner_id;               // "": any sender id
+  uint64_t max_version_jump = 1000000;  // 0: no bound
+};
+
 class WeightsFollower {
  public:
-  WeightsFollower(dds::Node& node, policy::ActingPolicy& policy, dds::RejectCounters* rejects);
+  WeightsFollower(dds::Node& node, policy::ActingPolicy& policy, dds::RejectCounters* rejects,
+                  WeightsTrust trust = {});
   // True when newer weights are staged (by this or an earlier call).
   bool Poll();
   // Loads the staged weights; true if it did (false when none, or they do not fit).
@@ -31,6 +45,8 @@ class WeightsFollower {
  private:
   dds::Reader<dds::PolicyWeights> reader_;
   dds::Validator<dds::PolicyWeights> validator_;
+  dds::WriterPin pin_;
+  WeightsTrust trust_;
   policy::ActingPolicy& policy_;
   dds::RejectCounters* rejects_;
   std::string pending_layout_;
@@ -40,6 +56,7 @@ class WeightsFollower {
   bool pending_ = false;
   uint64_t incarnation_ = 0, pending_incarnation_ = 0;  // the learner node's start time
   uint64_t version_ = 0, newest_seen_ = 0, loads_ = 0, rejected_ = 0, rejected_logged_ = 0;
+  std::chrono::steady_clock::time_point next_log_{};
 };
 
 }  // namespace apprentice::actor

@@ -6,12 +6,14 @@
 // --plan checks the config (the shared sections and learner.*) and prints what must run beside
 // it and the run's budget (the launcher uses it); --describe-config prints the keys it reads.
 // Exit codes: 0 ok, 1 runtime failure, 2 usage or config error.
-#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
 
 #include "core/common/error.h"
+#include "core/runtime/config_check.h"
 #include "core/runtime/process_main.h"
 #include "learner/learner.h"
 
@@ -42,6 +44,12 @@ int main(int argc, char** argv) {
     }
     options.allow_fresh = common.allow_fresh;
     dds::Node node({runtime::DomainId(config), runtime::RunName(config), runtime::SenderId(common, "learner")});
+    if (const std::string id = runtime::ReadDdsTrust(config).learner_id;
+        !id.empty() && id != node.sender_id())
+      spdlog::warn(
+          "this learner is '{}' but dds.learner_id is '{}': actors will ignore its weights and the "
+          "replay server its sample requests (start it with --id {})",
+          node.sender_id(), id, id);
     learner::RunLearner(node, config, options);
     return 0;
   });

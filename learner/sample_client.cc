@@ -1,14 +1,15 @@
 #include "learner/sample_client.h"
 
-#include <algorithm>
-
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
 
 #include "core/common/error.h"
 #include "core/dds/reader.h"
 #include "core/dds/sequence.h"
 #include "core/dds/validation.h"
 #include "core/dds/writer.h"
+#include "core/dds/writer_pin.h"
 
 namespace apprentice::learner {
 namespace {
@@ -58,7 +59,7 @@ SampleClient::SampleClient(dds::Node& node, SampleClientOptions options, SampleS
     throw Error(ErrorCode::kInvalidArgument, "sample client: prefetch must be in [1, 8]");
   // Request ids start from the clock so a restarted learner's ids never collide with replies
   // still addressed to its previous incarnation.
-  next_request_id_ = static_cast<uint64_t>(dds::NowNs());
+  next_request_id_ = first_request_id_ = static_cast<uint64_t>(dds::NowNs());
   thread_ = std::thread([this] { Loop(); });
 }
 
@@ -134,6 +135,17 @@ void SampleClient::Loop() {
   limits.act_dim = options_.act_dim;
   dds::Validator<dds::SampleReply> validator(node_.run_id(), limits, nullptr);
   const std::string me = node_.sender_id();
+  dds::WriterPin pin(options_.replay_id);
+  // Dropped replies are logged at most every 10 s (their counts are in the learner's stats).
+  auto next_log = Clock::now();
+  uint64_t dropped = 0;
+  auto log_reject = [&](const std::string& why) {
+    ++dropped;
+    if (Clock::now() < next_log) return;
+    spdlog::warn("dropped {} sample replies, last: {}", dropped, why);
+    dropped = 0;
+    next_log = Clock::now() + std::chrono::seconds(10);
+  };
   {
     std::lock_guard lock(mu_);
     loop_reader_ = &reader;
@@ -178,20 +190,39 @@ void SampleClient::Loop() {
     // 2. Take replies addressed to us.
     if (!reader.Wait(std::chrono::milliseconds(20))) continue;
     bool backoff = false;
-    reader.Take([&](const dds::SampleReply& r) {
+    reader.TakeWithInfo([&](const dds::SampleReply& r, const dds_sample_info_t& info) {
       {
         std::lock_guard lock(mu_);
         ++counters_.replies_seen;
       }
       if (dds::GetString(r.requester_id) != me) return;
+      {
+        std::lock_guard lock(mu_);
+        if (r.request_id < first_request_id_ || r.request_id >= next_request_id_) {
+          ++counters_.unsolicited;
+          log_reject("a reply to request " + std::to_string(r.request_id) +
+                     ", which this learner never sent");
+          return;
+        }
+      }
+      // Sender and writer before validation: a forged header must not advance the server's
+      // sequence numbers.
+      if (auto bad = pin.Check(r.header, info.publication_handle,
+                               [&] { return reader.WriterMatched(pin.writer()); })) {
+        std::lock_guard lock(mu_);
+        ++counters_.foreign;
+        log_reject(bad->detail);
+        return;
+      }
       if (!validator.Accept(r)) {
         std::lock_guard lock(mu_);
         ++counters_.rejected;
         in_flight_.erase(r.request_id);  // re-requested on the next pass
         if (validator.last_rejection())
-          spdlog::warn("rejected a sample reply: {}", validator.last_rejection()->detail);
+          log_reject("malformed: " + validator.last_rejection()->detail);
         return;
       }
+      pin.Adopt(r.header, info.publication_handle);
       std::unique_lock lock(mu_);
       const auto it = in_flight_.find(r.request_id);
       if (it == in_flight_.end() || it->second.generation != generation_) {

@@ -11,6 +11,11 @@
 // request topic has no matched reader. BAD_REQUEST is sticky: Next() reports it with the
 // server's message, because the same request would fail again.
 //
+// Trust without DDS Security (README, Security): a reply is taken only from the replay server
+// (options.replay_id) and, of the writers claiming its id, the one first heard from (a new one
+// only as a restarted server: newer start, the old writer gone; core/dds/writer_pin.h). A
+// reply to a request id this client never sent is counted (unsolicited); neither is ever fatal.
+//
 // Thread-safety: Next(), Reconfigure(), Close() and the accessors may be called from any one
 // consumer thread; the background thread owns the DDS reader and request writer.
 #pragma once
@@ -44,6 +49,7 @@ struct SampleClientOptions {
   uint32_t act_dim = 0;
   int prefetch = 2;              // outstanding requests, 1..8
   std::chrono::milliseconds reply_grace{2000};
+  std::string replay_id;  // the replay server's sender id ("": any)
 };
 
 struct SampleClientCounters {
@@ -56,6 +62,8 @@ struct SampleClientCounters {
   uint64_t shutting_down = 0;
   uint64_t bad_requests = 0;  // BAD_REQUEST replies (fatal only kBadRequestsToFail in a row)
   uint64_t replies_seen = 0;  // every reply on the topic (any requester)
+  uint64_t unsolicited = 0;   // replies to request ids this client never sent
+  uint64_t foreign = 0;       // replies from another sender or writer than the replay server
   uint64_t in_flight = 0;  // now: requests awaiting a reply
   uint64_t ready = 0;      // now: batches waiting to be taken
   int matched_servers = 0; // now: readers matched on the request topic
@@ -110,6 +118,7 @@ class SampleClient {
   SampleClientCounters counters_;
   double wait_s_ = 0;
   uint64_t next_request_id_ = 1;
+  uint64_t first_request_id_ = 1;
   std::atomic<bool> closed_{false};
   // The loop's reply reader while it runs (under mu_): a slot freed by Next() wakes the loop's
   // wait so the next request goes out at once, not when the wait times out.

@@ -15,6 +15,7 @@
 #include "core/common/error.h"
 #include "core/common/signals.h"
 #include "core/dds/node.h"
+#include "core/runtime/config_check.h"
 #include "core/runtime/control_listener.h"
 #include "core/runtime/process_main.h"
 #include "core/runtime/resume.h"
@@ -39,6 +40,12 @@ int main(int argc, char** argv) {
     service_config.resumed = resume;
     dds::Node node(
         {runtime::DomainId(config), runtime::RunName(config), runtime::SenderId(common, "replay")});
+    if (const std::string id = runtime::ReadDdsTrust(config).replay_id;
+        !id.empty() && id != node.sender_id())
+      spdlog::warn(
+          "this replay server is '{}' but dds.replay_id is '{}': the learner will ignore its "
+          "replies (start it with --id {})",
+          node.sender_id(), id, id);
     replay::ReplayService service(node, service_config);
     if (resume) {
       if (service_config.checkpoint_path.empty()) {

@@ -9,10 +9,13 @@
 #include "core/common/error.h"
 #include "core/common/logging.h"
 #include "core/dds/reader.h"
+#include "core/dds/reject_log.h"
 #include "core/dds/sequence.h"
 #include "core/dds/writer.h"
+#include "core/dds/writer_pin.h"
 #include "core/demos/reader.h"
 #include "core/envs/registry.h"
+#include "core/runtime/config_check.h"
 #include "replay_server/checkpoint.h"
 
 namespace apprentice::replay {
@@ -156,6 +159,7 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
   }
   c.max_request_wait = milliseconds(r.Get<int64_t>(
       "max_request_wait_ms", 1000, {"cap on how long a sample request may wait", 1}));
+  c.learner_id = runtime::ReadDdsTrust(config).learner_id;
   c.checkpoint_every_s =
       r.Get<double>("checkpoint.every_s", 30.0,
                     {"seconds between checkpoints (<= 0: signal, command, exit only)"});
@@ -326,12 +330,30 @@ void ReplayService::RequestLoop() {
   dds::Validator<dds::SampleRequest> validator(node_.run_id(), limits, counters);
   SampleBatch batch;
   std::vector<dds::SampleRequest> pending;
+  dds::WriterPin pin(config_.learner_id);
+  uint64_t foreign = 0, logged = 0;
+  auto next_log = std::chrono::steady_clock::now();
   while (running_) {
+    if (foreign > logged && std::chrono::steady_clock::now() >= next_log) {  // at most every 10 s
+      spdlog::warn(
+          "ignored {} sample requests not from the learner '{}' (another sender or writer)",
+          foreign - logged, config_.learner_id);
+      logged = foreign;
+      next_log = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    }
     if (!reader.Wait(milliseconds(100))) continue;
     pending.clear();
     std::vector<std::string> bad;  // requests with our run id but malformed content
-    reader.Take([&](const dds::SampleRequest& s) {
+    reader.TakeWithInfo([&](const dds::SampleRequest& s, const dds_sample_info_t& info) {
+      // Not the learner (or a second writer claiming its id): neither served nor answered.
+      if (auto r = pin.Check(s.header, info.publication_handle,
+                             [&] { return reader.WriterMatched(pin.writer()); })) {
+        counters->Add(r->reason);
+        ++foreign;
+        return;
+      }
       if (validator.Accept(s)) {
+        pin.Adopt(s.header, info.publication_handle);
         pending.push_back(s);  // plain struct with bounded strings: safe to copy
       } else if (dds::GetString(s.header.run_id) == node_.run_id() && validator.last_rejection() &&
                  validator.last_rejection()->reason != dds::RejectReason::kDuplicate &&
@@ -394,6 +416,7 @@ void ReplayService::RequestLoop() {
 void ReplayService::PriorityLoop() {
   dds::Reader<dds::PriorityUpdate> reader(node_);
   dds::Validator<dds::PriorityUpdate> validator(node_.run_id(), Limits(config_), &dds_rejects_);
+  dds::WriterPin pin(config_.learner_id);
   uint64_t invalid_priorities = 0, logged = 0;
   auto next_log = std::chrono::steady_clock::now();
   while (running_) {
@@ -407,7 +430,15 @@ void ReplayService::PriorityLoop() {
       next_log = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     }
     if (!reader.Wait(milliseconds(100))) continue;
-    reader.TakeValid(validator, [&](const dds::PriorityUpdate& s) {
+    reader.TakeWithInfo([&](const dds::PriorityUpdate& s, const dds_sample_info_t& info) {
+      // Only the learner's writer: a forged header must not advance its sequence numbers.
+      if (auto r = pin.Check(s.header, info.publication_handle,
+                             [&] { return reader.WriterMatched(pin.writer()); })) {
+        dds_rejects_.Add(r->reason);
+        return;
+      }
+      if (!validator.Accept(s)) return;
+      pin.Adopt(s.header, info.publication_handle);
       if (Table* t = table(std::string(dds::GetString(s.table)))) {
         const UpdateResult r = t->UpdatePriorities(dds::View(s.keys), dds::View(s.priorities));
         invalid_priorities += r.invalid;
@@ -418,6 +449,7 @@ void ReplayService::PriorityLoop() {
 
 void ReplayService::StatsLoop() {
   dds::Writer<dds::ReplayStats> writer(node_);
+  dds::RejectLog reject_log("samples");
   RateWindow window;
   auto next = std::chrono::steady_clock::now();
   while (running_) {
@@ -464,6 +496,7 @@ void ReplayService::StatsLoop() {
       reject_names.push_back(RejectReasonName(static_cast<RejectReason>(r)));
       reject_values.push_back(static_cast<double>(total.rejects[r]));
     }
+    reject_log.Maybe(dds_rejects_);
     for (const auto& [name, count] : dds_rejects_.Snapshot()) {
       reject_names.push_back("dds." + name);
       reject_values.push_back(static_cast<double>(count));

@@ -39,6 +39,9 @@ struct ReplayServiceConfig {
   bool queue_enabled = false;
   QueueOptions queue;
   std::chrono::milliseconds max_request_wait{1000};
+  // Sample requests are served only for this sender id (dds.learner_id; "": anyone): without
+  // DDS Security anyone else could read the replay and loosen the rate limiter.
+  std::string learner_id;
   std::string checkpoint_path;       // "" = no checkpoints
   double checkpoint_every_s = 30.0;  // ≤ 0: only on signal/command
   // Set by --resume: steps the previous server process inserted after its last checkpoint (as

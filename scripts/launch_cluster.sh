@@ -301,6 +301,13 @@ while :; do
     code=$?
     cause="exit code $code"
     [ "$code" -gt 128 ] && cause="signal $(kill -l $((code - 128)) 2>/dev/null || echo $((code - 128)))"
+    # A process that obeyed a stop command logs who sent it (without --secure, anyone on the
+    # partition can): name that sender rather than blame a death.
+    stopper=""
+    [ "$code" = 0 ] && stopper=$(tail -n 40 "${logs[$key]}" 2>/dev/null | grep -o "control command stop from sender '[^']*'" | tail -n 1 | sed "s/.*from sender //") || true
+    if [ -n "$stopper" ]; then
+      reason="stopped by a stop command from sender $stopper (the ${roles[$key]} obeyed it)"; break 2
+    fi
     if [ "$key" = learner ] && [ "$code" = 0 ]; then
       reason="the learner finished (learner.max_updates, or a stop command)"; break 2
     fi

@@ -41,6 +41,13 @@ void PrintLive(const tools::MonitorRow& r, const std::string& run, bool refresh)
   std::printf("  discriminator v%llu accuracy expert %.2f policy %.2f\n",
               static_cast<unsigned long long>(r.discriminator_version), r.disc_expert_accuracy,
               r.disc_policy_accuracy);
+  std::printf(
+      "  rejected samples: learner %llu actors %llu evaluator %llu replay %llu monitor %llu\n",
+      static_cast<unsigned long long>(r.learner_rejects),
+      static_cast<unsigned long long>(r.actor_rejects),
+      static_cast<unsigned long long>(r.evaluator_rejects),
+      static_cast<unsigned long long>(r.replay_rejects),
+      static_cast<unsigned long long>(r.rejected));
   std::fflush(stdout);
 }
 

@@ -47,7 +47,10 @@ std::vector<std::string> RowColumns() {
           "replay_rejects",
           "actor_steps_acked",
           "replay_rejected_steps",
-          "replay_lost"};
+          "replay_lost",
+          "learner_rejects",
+          "actor_rejects",
+          "evaluator_rejects"};
 }
 
 std::vector<double> RowValues(const MonitorRow& r) {
@@ -78,7 +81,10 @@ std::vector<double> RowValues(const MonitorRow& r) {
           static_cast<double>(r.replay_rejects),
           static_cast<double>(r.actor_steps_acked),
           static_cast<double>(r.replay_rejected_steps),
-          static_cast<double>(r.replay_lost)};
+          static_cast<double>(r.replay_lost),
+          static_cast<double>(r.learner_rejects),
+          static_cast<double>(r.actor_rejects),
+          static_cast<double>(r.evaluator_rejects)};
 }
 
 void RestartSafeCounts::Update(const std::string& sender, uint64_t incarnation, uint64_t count,
@@ -122,21 +128,26 @@ void StatsCollector::Poll() {
     latest_.critic_loss = s.critic_loss;
     latest_.actor_loss = s.actor_loss;
     latest_.mean_q = s.mean_q;
+    for (const auto& v : dds::View(s.extra))
+      if (dds::GetString(v.name) == "rejects")
+        latest_.learner_rejects = static_cast<uint64_t>(v.value);
   });
   actors_.TakeValid(v_actors_, [&](const dds::ActorStats& s) {
     const std::string id(dds::GetString(s.header.sender_id));
     bool totals = false;
-    double acked = -1;
+    double acked = -1, rejects = 0;
     for (const auto& v : dds::View(s.extra)) {
       const std::string_view name = dds::GetString(v.name);
+      if (name == "rejects") rejects = v.value;
       if (name == "counts_resumed") totals = v.value > 0;
       if (name == "steps_published") acked = v.value;
     }
     actor_steps_.Update(id, s.header.incarnation, s.env_steps, totals);
     if (acked >= 0)
       actor_acked_.Update(id, s.header.incarnation, static_cast<uint64_t>(acked), totals);
-    actor_state_[id] = {actor_steps_.Total(id), actor_acked_.Total(id), s.env_steps_per_s,
-                        s.evaluation, s.policy_version};
+    actor_state_[id] = {actor_steps_.Total(id), actor_acked_.Total(id),
+                        s.env_steps_per_s,      s.evaluation,
+                        s.policy_version,       static_cast<uint64_t>(rejects)};
   });
   replay_.TakeValid(v_replay_, [&](const dds::ReplayStats& s) {
     latest_.replay_size = s.size;
@@ -179,8 +190,10 @@ MonitorRow StatsCollector::Row(double wall_s) const {
   row.actor_steps_acked = 0;
   row.env_steps_per_s = 0;
   row.actors = 0;
+  row.actor_rejects = row.evaluator_rejects = 0;
   bool first = true;
   for (const auto& [id, a] : actor_state_) {
+    (a.evaluation ? row.evaluator_rejects : row.actor_rejects) += a.rejects;
     if (a.evaluation) continue;
     row.actor_policy_version =
         first ? a.policy_version : std::min(row.actor_policy_version, a.policy_version);

@@ -42,6 +42,11 @@ struct MonitorRow {
   uint64_t actor_steps_acked = 0;
   uint64_t replay_rejected_steps = 0;
   uint64_t replay_lost = 0;
+  // Samples each process rejected (malformed, forged, from an unexpected sender; their
+  // "rejects" stats value): the learner's, the training actors' sum, the evaluator's.
+  uint64_t learner_rejects = 0;
+  uint64_t actor_rejects = 0;
+  uint64_t evaluator_rejects = 0;
 };
 
 // A counter each sender publishes from its own start (e.g. an actor's env_steps): the sum over
@@ -100,6 +105,7 @@ class StatsCollector {
     double rate;
     bool evaluation;
     uint64_t policy_version;
+    uint64_t rejects;
   };
   std::map<std::string, ActorState> actor_state_;
   RestartSafeCounts actor_steps_, actor_acked_;

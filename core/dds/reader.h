@@ -132,13 +132,21 @@ class Reader {
   // call. Returns the count.
   template <typename F>
   size_t Take(F&& on_sample) {
+    return TakeWithInfo([&](const T& sample, const dds_sample_info_t&) { on_sample(sample); });
+  }
+
+  // As Take, with each sample's info: its publication_handle names the DDS writer that sent it
+  // (which a header, written by the sender itself, cannot forge), so a receiver can pin a stream
+  // to one writer.
+  template <typename F>
+  size_t TakeWithInfo(F&& on_sample) {
     const dds_return_t n =
         CheckDds(dds_take(handle_, slots_.samples(), slots_.infos(), slots_.size(), slots_.size()),
                  std::string("taking from ") + topic_name_);
     size_t delivered = 0;
     for (dds_return_t i = 0; i < n; ++i) {
       if (!slots_.infos()[i].valid_data) continue;
-      on_sample(*static_cast<const T*>(slots_.sample(i)));
+      on_sample(*static_cast<const T*>(slots_.sample(i)), slots_.infos()[i]);
       ++delivered;
     }
     return delivered;
@@ -203,6 +211,15 @@ class Reader {
     dds_subscription_matched_status_t status{};
     CheckDds(dds_get_subscription_matched_status(handle_, &status), "subscription status");
     return static_cast<int>(status.current_count);
+  }
+
+  // Whether the writer of that publication handle (a sample info's) is still matched.
+  bool WriterMatched(dds_instance_handle_t writer) const {
+    if (writer == 0) return false;
+    dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(handle_, writer);
+    if (e == nullptr) return false;
+    dds_builtintopic_free_endpoint(e);
+    return true;
   }
 
   dds_entity_t handle() const { return handle_; }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <span>
 
+#include "core/dds/node.h"
 #include "core/dds/sequence.h"
 
 namespace apprentice::dds {
@@ -66,6 +67,14 @@ std::string_view RejectReasonName(RejectReason reason) {
     case RejectReason::kTooLarge: return "too_large";
     case RejectReason::kLayoutMismatch: return "layout_mismatch";
     case RejectReason::kBadField: return "bad_field";
+    case RejectReason::kFutureIncarnation:
+      return "future_incarnation";
+    case RejectReason::kUnknownSender:
+      return "unknown_sender";
+    case RejectReason::kVersionJump:
+      return "version_jump";
+    case RejectReason::kUnsolicited:
+      return "unsolicited";
     case RejectReason::kCount: break;
   }
   return "unknown";
@@ -92,7 +101,27 @@ std::optional<Rejection> CheckRunId(const Header& header, std::string_view run_i
   return nullopt;
 }
 
+namespace {
+std::atomic<int64_t> max_clock_skew_ns{int64_t{300} * 1'000'000'000};
+}  // namespace
+
+void SetMaxClockSkew(std::chrono::nanoseconds skew) { max_clock_skew_ns = skew.count(); }
+std::chrono::nanoseconds MaxClockSkew() {
+  return std::chrono::nanoseconds(max_clock_skew_ns.load());
+}
+
+std::optional<Rejection> CheckIncarnation(const Header& header) {
+  const uint64_t limit =
+      static_cast<uint64_t>(NowNs()) + static_cast<uint64_t>(max_clock_skew_ns.load());
+  if (header.incarnation <= limit) return nullopt;
+  return Reject(RejectReason::kFutureIncarnation,
+                "incarnation of " + std::string(GetString(header.sender_id)) + " is " +
+                    std::to_string((header.incarnation - limit) / 1'000'000'000) +
+                    " s beyond now + the clock skew bound");
+}
+
 std::optional<Rejection> SequenceTracker::Check(const Header& header) {
+  APPRENTICE_CHECK(CheckIncarnation(header));
   const std::string_view sender = GetString(header.sender_id);
   auto it = last_.find(sender);
   if (it == last_.end()) {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -18,16 +19,20 @@
 namespace apprentice::dds {
 
 enum class RejectReason : int {
-  kWrongRun = 0,     // header.run_id is not this run's
-  kStaleSender,      // from an older incarnation of a sender that has restarted since
-  kDuplicate,        // sequence number already seen from this sender
-  kOutOfOrder,       // sequence number older than one already seen
-  kBadDimensions,    // obs/act dims, batch or step counts out of bounds or not as configured
-  kLengthMismatch,   // a sequence's length disagrees with the declared counts
-  kNonFinite,        // NaN or infinity where numbers must be finite
-  kTooLarge,         // above the configured size bounds
-  kLayoutMismatch,   // weights for a network of another layout
-  kBadField,         // any other field out of its domain (enum, probability, ordering)
+  kWrongRun = 0,       // header.run_id is not this run's
+  kStaleSender,        // from an older incarnation of a sender that has restarted since
+  kDuplicate,          // sequence number already seen from this sender
+  kOutOfOrder,         // sequence number older than one already seen
+  kBadDimensions,      // obs/act dims, batch or step counts out of bounds or not as configured
+  kLengthMismatch,     // a sequence's length disagrees with the declared counts
+  kNonFinite,          // NaN or infinity where numbers must be finite
+  kTooLarge,           // above the configured size bounds
+  kLayoutMismatch,     // weights for a network of another layout
+  kBadField,           // any other field out of its domain (enum, probability, ordering)
+  kFutureIncarnation,  // incarnation (the sender's start time) later than now + the clock skew
+  kUnknownSender,      // not the sender the run config names, or another writer claiming its id
+  kVersionJump,        // a weights version further ahead than the configured bound
+  kUnsolicited,        // a reply to no request of ours
   kCount,
 };
 
@@ -81,7 +86,16 @@ std::optional<Rejection> CheckContent(const ActorStats& s, const ValidationLimit
 std::optional<Rejection> CheckContent(const ReplayStats& s, const ValidationLimits& l);
 std::optional<Rejection> CheckContent(const DiscriminatorStats& s, const ValidationLimits& l);
 
-// Per-sender sequence numbers: rejects duplicates, reordering and stale incarnations.
+// The largest clock skew tolerated between hosts (dds.max_clock_skew_s, default 300 s): an
+// incarnation (a sender's start time, core/dds/node.h) later than now + this is rejected, so one
+// forged header with a huge incarnation cannot make the real sender's samples look stale forever.
+// Process-wide: every process sets it once from its run config.
+void SetMaxClockSkew(std::chrono::nanoseconds skew);
+std::chrono::nanoseconds MaxClockSkew();
+std::optional<Rejection> CheckIncarnation(const Header& header);
+
+// Per-sender sequence numbers: rejects duplicates, reordering, stale incarnations and
+// incarnations from the future (CheckIncarnation).
 // Not thread-safe; one per reader.
 class SequenceTracker {
  public:

@@ -1,9 +1,11 @@
 #include "core/runtime/config_check.h"
 
 #include <algorithm>
+#include <chrono>
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/dds/validation.h"
 
 namespace apprentice::runtime {
 namespace {
@@ -129,7 +131,29 @@ SharedSettings ReadSharedSettings(const Config& config) {
   s.budget_wall_s = config.Get<double>(
       "budget.wall_s", 0,
       KeyDoc{"the launcher stops the run after this many seconds (0: no limit)", 0});
+  const DdsTrust trust = ReadDdsTrust(config);
+  s.learner_id = trust.learner_id;
+  s.replay_id = trust.replay_id;
   return s;
+}
+
+DdsTrust ReadDdsTrust(const Config& config) {
+  DdsTrust t;
+  t.learner_id = config.Get<std::string>(
+      "dds.learner_id", t.learner_id,
+      KeyDoc{"sender id of the run's learner: actors take weights, the replay server sample "
+             "requests only from it (\"\": anyone)"});
+  t.replay_id = config.Get<std::string>(
+      "dds.replay_id", t.replay_id,
+      KeyDoc{"sender id of the run's replay server: the learner takes sample replies only from it "
+             "(\"\": anyone)"});
+  t.max_clock_skew_s = config.Get<double>(
+      "dds.max_clock_skew_s", t.max_clock_skew_s,
+      KeyDoc{"samples whose sender started later than now + this are rejected (clock skew "
+             "between hosts)",
+             1, 86400});
+  dds::SetMaxClockSkew(std::chrono::nanoseconds(static_cast<int64_t>(t.max_clock_skew_s * 1e9)));
+  return t;
 }
 
 }  // namespace apprentice::runtime

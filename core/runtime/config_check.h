@@ -42,7 +42,20 @@ struct SharedSettings {
   int demo_episodes = 0;
   uint64_t budget_env_steps = 0;
   double budget_wall_s = 0;
+  std::string learner_id;  // dds.learner_id, dds.replay_id: see DdsTrust
+  std::string replay_id;
 };
 SharedSettings ReadSharedSettings(const Config& config);
+
+// Whom a process believes without DDS Security (README, Security): the sender ids of the run's
+// learner and replay server, and the clock skew tolerated in incarnations.
+struct DdsTrust {
+  std::string learner_id = "learner";
+  std::string replay_id = "replay";
+  double max_clock_skew_s = 300;
+};
+// Reads dds.learner_id, dds.replay_id and dds.max_clock_skew_s, and sets the process-wide clock
+// skew bound of header validation (dds::SetMaxClockSkew).
+DdsTrust ReadDdsTrust(const Config& config);
 
 }  // namespace apprentice::runtime

@@ -1,5 +1,7 @@
 #include "core/runtime/control_listener.h"
 
+#include <spdlog/spdlog.h>
+
 #include "core/dds/sequence.h"
 
 namespace apprentice::runtime {
@@ -15,6 +17,13 @@ std::vector<Command> ControlListener::Poll() {
   reader_.TakeValid(validator_, [&](const dds::Control& c) {
     const std::string_view target = dds::GetString(c.target);
     if (!target.empty() && target != role_ && target != sender_id_) return;
+    // Who sent it, in every process that obeys: without DDS Security anyone on the partition can
+    // (README, Security), and the launcher reads this line to tell a stop command from a crash.
+    const char* name = c.command == apprentice_msg_CONTROL_PAUSE    ? "pause"
+                       : c.command == apprentice_msg_CONTROL_RESUME ? "resume"
+                       : c.command == apprentice_msg_CONTROL_STOP   ? "stop"
+                                                                    : "checkpoint";
+    spdlog::info("control command {} from sender '{}'", name, dds::GetString(c.header.sender_id));
     switch (c.command) {
       case apprentice_msg_CONTROL_PAUSE: out.push_back(Command::kPause); break;
       case apprentice_msg_CONTROL_RESUME: out.push_back(Command::kResume); break;

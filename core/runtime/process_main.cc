@@ -82,6 +82,7 @@ int RunGuarded(const std::string& role, const CommonOptions& common,
 }
 
 void CheckProcessConfig(const Config& config, const ConfigReaders& readers) {
+  ReadDdsTrust(config);  // every process: the clock skew bound of header validation
   readers.read(config);
   RejectUnknownSections(config);
   RejectUnreadKeys(config, readers.sections);

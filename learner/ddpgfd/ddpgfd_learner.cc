@@ -1,12 +1,12 @@
 #include "learner/ddpgfd/ddpgfd_learner.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <thread>
-
-#include <spdlog/spdlog.h>
 
 #include "core/common/error.h"
 #include "core/common/signals.h"
@@ -14,9 +14,10 @@
 #include "core/dds/writer.h"
 #include "core/envs/registry.h"
 #include "core/policy/policy_config.h"
+#include "core/runtime/config_check.h"
 #include "core/runtime/control_listener.h"
-#include "core/runtime/resume.h"
 #include "core/runtime/rate_meter.h"
+#include "core/runtime/resume.h"
 #include "core/runtime/run_config_channel.h"
 #include "core/shaping/discriminator_follower.h"
 #include "core/shaping/discriminator_model.h"
@@ -75,6 +76,7 @@ class DdpgfdLearner {
     co.obs_dim = static_cast<uint32_t>(spec_.obs_dim);
     co.act_dim = static_cast<uint32_t>(spec_.act_dim);
     co.prefetch = settings_.prefetch;
+    co.replay_id = runtime::ReadDdsTrust(config_).replay_id;
     const bool pretrain = counters_.pretrain_updates < settings_.pretrain_steps;
     SampleClient client(node_, co, pretrain ? PretrainSpec() : TrainSpec());
     start_ = Clock::now();
@@ -302,6 +304,10 @@ class DdpgfdLearner {
         {"sample_not_ready", static_cast<double>(c.not_ready)},
         {"sample_lost", static_cast<double>(c.lost)},
         {"sample_rejected", static_cast<double>(c.rejected)},
+        {"sample_unsolicited", static_cast<double>(c.unsolicited)},
+        {"sample_foreign", static_cast<double>(c.foreign)},
+        {"sample_bad_requests", static_cast<double>(c.bad_requests)},
+        {"rejects", static_cast<double>(c.rejected + c.unsolicited + c.foreign)},
         {"weights_published", static_cast<double>(weights_.published())},
         {"nonfinite_updates", static_cast<double>(counters_.nonfinite)},
         {"replay_size", static_cast<double>(progress_.replay_size())},

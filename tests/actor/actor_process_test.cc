@@ -26,6 +26,7 @@ using apprentice::testing::ChildProcess;
 
 const char* kConfig = R"(
 run: {name: placeholder, seed: 3}
+dds: {learner_id: fake-learner}  # the test publishes the weights
 task: {name: inverted-pendulum}
 algorithm: ddpg
 policy: {hidden: [16, 16]}

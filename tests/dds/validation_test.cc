@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "core/dds/node.h"
+#include "core/dds/writer_pin.h"
 #include "tests/dds/sample_builders.h"
 
 namespace apprentice::dds {
@@ -162,6 +164,49 @@ TEST(SequenceTrackerTest, DuplicatesReorderingAndRestarts) {
   EXPECT_FALSE(t.Check(MakeHeader("a", 200, 1)));  // a restarted: new incarnation
   EXPECT_EQ(ReasonOf(t.Check(MakeHeader("a", 100, 6))), RejectReason::kStaleSender);
   EXPECT_EQ(t.senders(), 2u);
+}
+
+TEST(SequenceTrackerTest, AnIncarnationFromTheFutureIsRejectedAndDoesNotMakeTheSenderStale) {
+  SequenceTracker t;
+  const uint64_t now = static_cast<uint64_t>(NowNs());
+  EXPECT_FALSE(t.Check(MakeHeader("actor-0", now, 1)));
+  // One forged header with a huge incarnation: rejected, and the real sender goes on.
+  EXPECT_EQ(ReasonOf(t.Check(MakeHeader("actor-0", UINT64_MAX - 1, 1))),
+            RejectReason::kFutureIncarnation);
+  EXPECT_FALSE(t.Check(MakeHeader("actor-0", now, 2)));
+  // Within the clock skew bound (another host's clock a little ahead): a restart.
+  const uint64_t ahead = now + static_cast<uint64_t>(MaxClockSkew().count()) / 2;
+  EXPECT_FALSE(t.Check(MakeHeader("actor-0", ahead, 1)));
+  SetMaxClockSkew(std::chrono::seconds(1));
+  EXPECT_EQ(ReasonOf(t.Check(MakeHeader("actor-0", now + 10'000'000'000ull, 1))),
+            RejectReason::kFutureIncarnation);
+  SetMaxClockSkew(std::chrono::seconds(300));
+}
+
+TEST(WriterPinTest, OnlyTheNamedSenderAndItsFirstWriterUnlessItRestarted) {
+  WriterPin pin("learner");
+  const uint64_t now = static_cast<uint64_t>(NowNs());
+  auto alive = [] { return true; };
+  auto gone = [] { return false; };
+  EXPECT_EQ(ReasonOf(pin.Check(MakeHeader("intruder", now, 1), 7, alive)),
+            RejectReason::kUnknownSender);
+  EXPECT_FALSE(pin.Check(MakeHeader("learner", now, 1), 7, alive));
+  pin.Adopt(MakeHeader("learner", now, 1), 7);
+  EXPECT_FALSE(pin.Check(MakeHeader("learner", now, 2), 7, alive));
+  // A second writer claiming the learner's id: rejected while the first is alive, and with an
+  // older start even once it is gone; a newer start once it is gone is a restart.
+  EXPECT_EQ(ReasonOf(pin.Check(MakeHeader("learner", now + 1, 1), 8, alive)),
+            RejectReason::kUnknownSender);
+  EXPECT_EQ(ReasonOf(pin.Check(MakeHeader("learner", now - 1, 1), 8, gone)),
+            RejectReason::kUnknownSender);
+  EXPECT_EQ(ReasonOf(pin.Check(MakeHeader("learner", UINT64_MAX - 1, 1), 8, gone)),
+            RejectReason::kFutureIncarnation);
+  EXPECT_FALSE(pin.Check(MakeHeader("learner", now + 1, 1), 8, gone));
+  pin.Adopt(MakeHeader("learner", now + 1, 1), 8);
+  EXPECT_EQ(pin.writer(), 8u);
+  EXPECT_EQ(pin.repins(), 1u);
+  EXPECT_EQ(ReasonOf(pin.Check(MakeHeader("learner", now + 1, 5), 7, gone)),
+            RejectReason::kUnknownSender);
 }
 
 TEST(ValidatorTest, CountsRejectsPerReasonAndChecksRunFirst) {

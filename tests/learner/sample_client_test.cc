@@ -175,9 +175,10 @@ TEST(SampleClient, ASingleForgedBadRequestIsCountedNotFatal) {
   EXPECT_GE(ok_after, 10) << "the learner stopped getting batches after the forged replies";
   const SampleClientCounters c = client.counters();
   EXPECT_GT(c.ok, ok_before);
-  // Each forged reply either came first (a counted BAD_REQUEST) or after the server's own answer
-  // (a reply to a request no longer in flight: ignored).
-  EXPECT_GE(c.bad_requests + c.ignored, static_cast<uint64_t>(forged));
+  // The client is pinned to the server's writer: every forged reply is dropped as foreign, none
+  // counts as the server's BAD_REQUEST.
+  EXPECT_EQ(c.foreign, static_cast<uint64_t>(forged));
+  EXPECT_EQ(c.bad_requests, 0u);
   client.Close();
   service.Stop();
 }

@@ -82,7 +82,8 @@ class ReplayProcessTest : public ::testing::Test {
     const fs::path p = dir_ / "config.yaml";
     std::ofstream out(p);
     out << "run: {name: " << run_ << ", dir: " << (dir_ / "run").string() << "}\n"
-        << "task: {name: hopper}\n";
+        << "task: {name: hopper}\n"
+        << "dds: {learner_id: learner-0}\n";  // replay_fake_learner's id
     if (with_demos) out << "demos: {path: " << (dir_ / "demos.h5").string() << "}\n";
     out << "replay:\n"
         << "  checkpoint: {every_s: 0}\n"
