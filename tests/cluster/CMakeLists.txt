@@ -23,3 +23,15 @@ set_tests_properties(fault_test PROPERTIES TIMEOUT 300 LABELS integration RUN_SE
 add_test(NAME launcher_secure_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launcher_secure_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(launcher_secure_test PROPERTIES TIMEOUT 120 LABELS integration
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+
+# A hostile participant joins a plain run, then a secure one (hostile_test.sh): forged and
+# malformed samples of every kind are rejected and counted, or limited to their documented effect.
+apprentice_executable(hostile_peer SOURCES hostile_peer.cc DEPS apprentice_dds)
+add_test(NAME hostile_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh plain ${PROJECT_SOURCE_DIR})
+set_tests_properties(hostile_test PROPERTIES TIMEOUT 150 LABELS integration RUN_SERIAL TRUE
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+add_test(NAME hostile_secure_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh secure ${PROJECT_SOURCE_DIR})
+set_tests_properties(hostile_secure_test PROPERTIES TIMEOUT 150 LABELS integration RUN_SERIAL TRUE
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
