@@ -59,7 +59,9 @@ TEST(LearnerProcess, HelpAndConfigErrorsGiveTheirExitCodes) {
 }
 
 TEST(LearnerProcess, ResumeContinuesPolicyVersionAndCounters) {
-  Cluster c("learner-resume", "");
+  // The resumed learner has an id of its own ("learner-resumed"), so the replay server serves
+  // any learner (dds.learner_id ""): a restart it tells by the newer start of its writer.
+  Cluster c("learner-resume", "dds: {learner_id: \"\"}\n");
   c.Keep();
   const std::string demos = testing::WriteRandomDemos(c.dir(), 1);
   std::ofstream(c.config(), std::ios::app) << Config(demos);
