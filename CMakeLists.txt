@@ -16,6 +16,21 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(APPRENTICE_MARCH "" CACHE STRING "CPU to optimise for (-march=...); empty: the compiler's default")
 option(APPRENTICE_BUILD_TESTS "Build the tests" ON)
 option(APPRENTICE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# libFuzzer targets (tests/fuzz) with ASan and UBSan: clang only, in a build directory of their
+# own (scripts/fuzz.sh configures build-fuzz/), because every library of that tree is
+# instrumented. The normal build never sets it.
+option(APPRENTICE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; own build dir)" OFF)
+if(APPRENTICE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "APPRENTICE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++ "
+                        "-DCMAKE_C_COMPILER=clang); see scripts/fuzz.sh")
+  endif()
+  # Coverage instrumentation and sanitizers everywhere; libFuzzer's main only in the targets.
+  # A UBSan report aborts so the fuzzer keeps it as a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/ApprenticeHelpers.cmake)
@@ -31,4 +46,7 @@ endforeach()
 if(APPRENTICE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(APPRENTICE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

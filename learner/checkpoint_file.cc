@@ -37,8 +37,6 @@ void Append(std::vector<char>& out, const T& value) {
   out.insert(out.end(), p, p + sizeof(T));
 }
 
-
-
 }  // namespace
 
 void CheckpointWriter::Put(std::string_view name, uint8_t type, const void* data, size_t size) {
@@ -51,8 +49,12 @@ void CheckpointWriter::Put(std::string_view name, uint8_t type, const void* data
   ++count_;
 }
 
-void CheckpointWriter::PutU64(std::string_view name, uint64_t value) { Put(name, kU64, &value, sizeof value); }
-void CheckpointWriter::PutF64(std::string_view name, double value) { Put(name, kF64, &value, sizeof value); }
+void CheckpointWriter::PutU64(std::string_view name, uint64_t value) {
+  Put(name, kU64, &value, sizeof value);
+}
+void CheckpointWriter::PutF64(std::string_view name, double value) {
+  Put(name, kF64, &value, sizeof value);
+}
 void CheckpointWriter::PutString(std::string_view name, std::string_view value) {
   Put(name, kString, value.data(), value.size());
 }
@@ -64,7 +66,8 @@ void CheckpointWriter::PutWeights(std::string_view name, const nets::Parameters&
   const std::string n(name);
   PutString(n + ".layout", params.layout().ToString());
   PutU64(n + ".hash", params.layout().Hash());
-  PutFloats(n + ".values", std::span<const float>(params.value_data(), static_cast<size_t>(params.size())));
+  PutFloats(n + ".values",
+            std::span<const float>(params.value_data(), static_cast<size_t>(params.size())));
 }
 
 void CheckpointWriter::PutOptimiser(std::string_view name, const nets::OptimiserState& s) {
@@ -88,7 +91,9 @@ void CheckpointWriter::WriteTo(const std::string& path) const {
   if (!parent.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(parent, ec);
-    if (ec) throw Error(ErrorCode::kIo, path + ": learner checkpoint: cannot create directory: " + ec.message());
+    if (ec)
+      throw Error(ErrorCode::kIo,
+                  path + ": learner checkpoint: cannot create directory: " + ec.message());
   }
   std::vector<char> head;
   head.insert(head.end(), kMagic, kMagic + 8);
@@ -97,19 +102,22 @@ void CheckpointWriter::WriteTo(const std::string& path) const {
   Append(head, static_cast<uint64_t>(payload_.size()));
   const uint64_t checksum = Checksum(payload_.data(), payload_.size());
 
-  WriteFileAtomically(path, {std::string_view(head.data(), head.size()),
-                             std::string_view(payload_.data(), payload_.size()),
-                             std::string_view(reinterpret_cast<const char*>(&checksum), sizeof checksum)});
+  WriteFileAtomically(
+      path, {std::string_view(head.data(), head.size()),
+             std::string_view(payload_.data(), payload_.size()),
+             std::string_view(reinterpret_cast<const char*>(&checksum), sizeof checksum)});
 }
 
 CheckpointReader CheckpointReader::ReadFrom(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCode::kIo, path + ": cannot open learner checkpoint");
-  const std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<char> file((std::istreambuf_iterator<char>(in)),
+                               std::istreambuf_iterator<char>());
   auto corrupt = [&](const std::string& what) {
     throw Error(ErrorCode::kCorrupt, path + ": learner checkpoint: " + what);
   };
-  if (file.size() < kHeaderSize + 8) corrupt("truncated (" + std::to_string(file.size()) + " bytes)");
+  if (file.size() < kHeaderSize + 8)
+    corrupt("truncated (" + std::to_string(file.size()) + " bytes)");
   if (std::memcmp(file.data(), kMagic, 8) != 0) corrupt("bad magic: not a learner checkpoint");
   uint32_t version = 0, count = 0;
   uint64_t payload = 0;
@@ -118,8 +126,8 @@ CheckpointReader CheckpointReader::ReadFrom(const std::string& path) {
   std::memcpy(&payload, file.data() + 16, 8);
   if (version != kFormatVersion) corrupt("unknown format version " + std::to_string(version));
   if (payload != file.size() - kHeaderSize - 8) {
-    corrupt("truncated or padded: header says " + std::to_string(payload) + " payload bytes, file has " +
-            std::to_string(file.size() - kHeaderSize - 8));
+    corrupt("truncated or padded: header says " + std::to_string(payload) +
+            " payload bytes, file has " + std::to_string(file.size() - kHeaderSize - 8));
   }
   const char* body = file.data() + kHeaderSize;
   uint64_t stored = 0;
@@ -129,8 +137,9 @@ CheckpointReader CheckpointReader::ReadFrom(const std::string& path) {
   CheckpointReader reader;
   reader.path_ = path;
   size_t pos = 0;
-  auto need = [&](size_t n) {
-    if (pos + n > payload) corrupt("record runs past the payload");
+  // n comes from the file: compare it with what is left, never pos + n, which can wrap.
+  auto need = [&](uint64_t n) {
+    if (n > payload - pos) corrupt("record runs past the payload");
   };
   for (uint32_t i = 0; i < count; ++i) {
     uint32_t name_len = 0;
@@ -156,20 +165,25 @@ CheckpointReader CheckpointReader::ReadFrom(const std::string& path) {
   return reader;
 }
 
-bool CheckpointReader::Has(std::string_view name) const { return records_.find(name) != records_.end(); }
+bool CheckpointReader::Has(std::string_view name) const {
+  return records_.find(name) != records_.end();
+}
 
 const CheckpointReader::Record& CheckpointReader::Find(std::string_view name, uint8_t type) const {
   const auto it = records_.find(name);
   if (it == records_.end())
-    throw Error(ErrorCode::kCorrupt, path_ + ": learner checkpoint: no record '" + std::string(name) + "'");
+    throw Error(ErrorCode::kCorrupt,
+                path_ + ": learner checkpoint: no record '" + std::string(name) + "'");
   if (it->second.type != type)
-    throw Error(ErrorCode::kCorrupt, path_ + ": learner checkpoint: record '" + std::string(name) + "' has another type");
+    throw Error(ErrorCode::kCorrupt, path_ + ": learner checkpoint: record '" + std::string(name) +
+                                         "' has another type");
   return it->second;
 }
 
 uint64_t CheckpointReader::GetU64(std::string_view name) const {
   const Record& r = Find(name, kU64);
-  if (r.bytes.size() != 8) throw Error(ErrorCode::kCorrupt, path_ + ": record '" + std::string(name) + "' is not 8 bytes");
+  if (r.bytes.size() != 8)
+    throw Error(ErrorCode::kCorrupt, path_ + ": record '" + std::string(name) + "' is not 8 bytes");
   uint64_t v = 0;
   std::memcpy(&v, r.bytes.data(), 8);
   return v;
@@ -177,27 +191,32 @@ uint64_t CheckpointReader::GetU64(std::string_view name) const {
 
 double CheckpointReader::GetF64(std::string_view name) const {
   const Record& r = Find(name, kF64);
-  if (r.bytes.size() != 8) throw Error(ErrorCode::kCorrupt, path_ + ": record '" + std::string(name) + "' is not 8 bytes");
+  if (r.bytes.size() != 8)
+    throw Error(ErrorCode::kCorrupt, path_ + ": record '" + std::string(name) + "' is not 8 bytes");
   double v = 0;
   std::memcpy(&v, r.bytes.data(), 8);
   return v;
 }
 
-std::string CheckpointReader::GetString(std::string_view name) const { return Find(name, kString).bytes; }
+std::string CheckpointReader::GetString(std::string_view name) const {
+  return Find(name, kString).bytes;
+}
 
 std::vector<float> CheckpointReader::GetFloats(std::string_view name) const {
   const Record& r = Find(name, kFloats);
   if (r.bytes.size() % sizeof(float) != 0)
-    throw Error(ErrorCode::kCorrupt, path_ + ": record '" + std::string(name) + "' is not a float array");
+    throw Error(ErrorCode::kCorrupt,
+                path_ + ": record '" + std::string(name) + "' is not a float array");
   std::vector<float> v(r.bytes.size() / sizeof(float));
-  std::memcpy(v.data(), r.bytes.data(), r.bytes.size());
+  if (!v.empty()) std::memcpy(v.data(), r.bytes.data(), r.bytes.size());  // data() may be null
   return v;
 }
 
 void CheckpointReader::GetWeights(std::string_view name, nets::Parameters& params) const {
   const std::string n(name);
   const std::vector<float> values = GetFloats(n + ".values");
-  nets::ImportWeights(GetString(n + ".layout"), GetU64(n + ".hash"), values, params, path_ + " " + n);
+  nets::ImportWeights(GetString(n + ".layout"), GetU64(n + ".hash"), values, params,
+                      path_ + " " + n);
 }
 
 nets::OptimiserState CheckpointReader::GetOptimiser(std::string_view name) const {

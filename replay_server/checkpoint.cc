@@ -366,7 +366,11 @@ std::vector<TableState> ReadCheckpoint(const std::string& path) {
       std::string file;
       uint64_t bytes, first_key, end_key;
     };
-    std::vector<LogRef> logs(r.Get<uint32_t>());
+    // Each reference takes at least a name length and three u64: a count beyond what the rest
+    // of the manifest holds is damage, not a reason to allocate.
+    const uint32_t log_count = r.Get<uint32_t>();
+    if (log_count > r.remaining() / (4 * sizeof(uint64_t))) throw corrupt(path, "log count");
+    std::vector<LogRef> logs(log_count);
     for (LogRef& l : logs) {
       l.file = dir + r.GetBytes();
       l.bytes = r.Get<uint64_t>();
@@ -390,6 +394,22 @@ std::vector<TableState> ReadCheckpoint(const std::string& path) {
         throw corrupt(path, "one weight per demo row expected");
     }
     const size_t demos = static_cast<size_t>(s.demo_count);
+    // Every agent row in [oldest, next) comes from a journal record, which stores at least its
+    // columns, flag, policy version and weight: rows beyond what the logs' valid bytes can hold
+    // are damage, and must be rejected before the columns are sized by them.
+    const uint64_t row_bytes = sizeof(float) * (uint64_t{od} + ad + 3 + (logp ? 1 : 0)) +
+                               sizeof(uint8_t) + sizeof(uint64_t);
+    uint64_t journal_bytes = 0;
+    for (const LogRef& l : logs) {
+      std::error_code ec;
+      const uint64_t on_disk = std::filesystem::file_size(l.file, ec);
+      if (ec) throw Error(ErrorCode::kIo, l.file + ": cannot open journal: " + ec.message());
+      journal_bytes += std::min(l.bytes, on_disk);
+    }
+    if (s.next_key - s.oldest_key > journal_bytes / row_bytes) {
+      throw corrupt(path, "agent rows [" + std::to_string(s.oldest_key) + ", " +
+                              std::to_string(s.next_key) + ") exceed what the journal holds");
+    }
     const size_t agents = static_cast<size_t>(s.next_key - s.oldest_key);
     const size_t n = demos + agents;
     s.observations.resize(n * od);
@@ -424,7 +444,8 @@ std::vector<TableState> ReadCheckpoint(const std::string& path) {
           throw corrupt(l.file, "record sizes disagree");
         }
         // Rows between the last record and this one may only be missing if they were evicted.
-        if (first > covered || first + m > s.next_key ||
+        // first <= covered <= next_key once the first test passed: next_key - first cannot wrap.
+        if (first > covered || m > s.next_key - first ||
             (covered > s.oldest_key && first != covered)) {
           throw corrupt(l.file, "record rows [" + std::to_string(first) + ", " +
                                     std::to_string(first + m) +

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -163,11 +164,20 @@ std::vector<std::string> ReadChecksummedRecords(const std::string& path, std::st
                                                 uint32_t version, uint64_t valid_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCode::kIo, path + ": cannot open");
-  std::string bytes(valid_bytes, '\0');
-  in.read(bytes.data(), static_cast<std::streamsize>(valid_bytes));
   auto corrupt = [&](const std::string& what) {
     return Error(ErrorCode::kCorrupt, path + ": " + what);
   };
+  // valid_bytes comes from a manifest that may be damaged: compare it with the file's size
+  // before allocating by it.
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<uint64_t>(std::max<std::streamoff>(in.tellg(), 0));
+  in.seekg(0);
+  if (size < valid_bytes) {
+    throw corrupt("shorter (" + std::to_string(size) + " bytes) than the " +
+                  std::to_string(valid_bytes) + " its manifest recorded");
+  }
+  std::string bytes(valid_bytes, '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(valid_bytes));
   if (static_cast<uint64_t>(in.gcount()) != valid_bytes) {
     throw corrupt("shorter (" + std::to_string(in.gcount()) + " bytes) than the " +
                   std::to_string(valid_bytes) + " its manifest recorded");

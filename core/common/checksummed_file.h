@@ -79,10 +79,13 @@ class PayloadReader {
     const uint64_t n = Get<uint64_t>();
     if (n > (in_.size() - pos_) / sizeof(vec[0])) Fail("vector length beyond the end");
     vec.resize(n);
+    if (n == 0) return;  // memcpy's pointers must be valid even for 0 bytes; data() may be null
     std::memcpy(vec.data(), in_.data() + pos_, n * sizeof(vec[0]));
     pos_ += n * sizeof(vec[0]);
   }
   bool done() const { return pos_ == in_.size(); }
+  // Bytes not read yet: the bound for counts read from the payload before allocating by them.
+  size_t remaining() const { return in_.size() - pos_; }
 
  private:
   void Need(size_t n) {

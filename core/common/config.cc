@@ -24,11 +24,16 @@ std::vector<std::string> SplitKey(std::string_view key) {
 
 template <typename T>
 const char* TypeName() {
-  if constexpr (std::is_same_v<T, bool>) return "a boolean";
-  else if constexpr (std::is_integral_v<T>) return "an integer";
-  else if constexpr (std::is_floating_point_v<T>) return "a number";
-  else if constexpr (std::is_same_v<T, std::string>) return "a string";
-  else return "a list";
+  if constexpr (std::is_same_v<T, bool>)
+    return "a boolean";
+  else if constexpr (std::is_integral_v<T>)
+    return "an integer";
+  else if constexpr (std::is_floating_point_v<T>)
+    return "a number";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "a string";
+  else
+    return "a list";
 }
 
 template <typename T>
@@ -54,7 +59,8 @@ std::string NumberText(double v) {
   return out.str();
 }
 
-void CollectLeaves(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) {
+void CollectLeaves(const YAML::Node& node, const std::string& prefix,
+                   std::vector<std::string>& out) {
   if (node.IsMap() && node.size() > 0) {
     for (const auto& kv : node) {
       if (!kv.second.IsDefined()) continue;
@@ -64,6 +70,33 @@ void CollectLeaves(const YAML::Node& node, const std::string& prefix, std::vecto
     return;
   }
   out.push_back(prefix);
+}
+
+// Every reader of a config walks it by key name: a mapping key that is not a scalar (YAML allows
+// "? [a, b]: 1") cannot name a field, and aliases can make the tree arbitrarily deep or, nested,
+// expand a small text into billions of nodes (each walk, ToYaml and the run config topic would
+// pay for them). All are rejected when the text is loaded, not met as a crash or a hang later.
+constexpr int kMaxConfigDepth = 64;
+constexpr size_t kMaxConfigNodes = size_t{1} << 20;
+
+void CheckStructure(const YAML::Node& node, const std::string& where, int depth, size_t& nodes) {
+  if (++nodes > kMaxConfigNodes) {
+    throw Error(ErrorCode::kConfig, where + ": more than " + std::to_string(kMaxConfigNodes) +
+                                        " values (counting what aliases repeat)");
+  }
+  if (depth > kMaxConfigDepth) {
+    throw Error(ErrorCode::kConfig,
+                where + ": nested deeper than " + std::to_string(kMaxConfigDepth) + " levels");
+  }
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar())
+        throw Error(ErrorCode::kConfig, where + ": a mapping key must be a scalar");
+      CheckStructure(kv.second, where, depth + 1, nodes);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) CheckStructure(item, where, depth + 1, nodes);
+  }
 }
 
 }  // namespace
@@ -168,6 +201,8 @@ Config Config::FromString(std::string_view yaml, std::string source) {
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw Error(ErrorCode::kConfig, source + ": the top level must be a mapping");
+  size_t nodes = 0;
+  CheckStructure(root, source, 0, nodes);
   return Config(root, std::move(source), "");
 }
 
@@ -203,7 +238,8 @@ T Config::Read(std::string_view key, const T* fallback, const KeyDoc* doc) const
   KeySpec spec;
   spec.key = FullKey(key);
   spec.type = std::string(TypeName<T>()).substr(std::string(TypeName<T>()).find(' ') + 1);
-  if constexpr (std::is_unsigned_v<T> && !std::is_same_v<T, bool>) spec.type = "non-negative integer";
+  if constexpr (std::is_unsigned_v<T> && !std::is_same_v<T, bool>)
+    spec.type = "non-negative integer";
   spec.required = fallback == nullptr;
   if (fallback != nullptr) spec.default_value = DefaultText(*fallback);
   if (doc != nullptr) {
@@ -230,7 +266,8 @@ T Config::Read(std::string_view key, const T* fallback, const KeyDoc* doc) const
     }
     value = n.as<T>();
   } catch (const YAML::Exception&) {
-    std::string got = n.IsScalar() ? "'" + n.Scalar() + "'" : (n.IsSequence() ? "a list" : "a mapping");
+    std::string got =
+        n.IsScalar() ? "'" + n.Scalar() + "'" : (n.IsSequence() ? "a list" : "a mapping");
     Fail(key, std::string("expected ") + TypeName<T>() + ", got " + got);
   }
   if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
@@ -238,8 +275,10 @@ T Config::Read(std::string_view key, const T* fallback, const KeyDoc* doc) const
     if constexpr (std::is_floating_point_v<T>) {
       if (!std::isfinite(v)) Fail(key, "must be a finite number, got " + n.Scalar());
     }
-    if (spec.min && v < *spec.min) Fail(key, "must be >= " + NumberText(*spec.min) + ", got " + n.Scalar());
-    if (spec.max && v > *spec.max) Fail(key, "must be <= " + NumberText(*spec.max) + ", got " + n.Scalar());
+    if (spec.min && v < *spec.min)
+      Fail(key, "must be >= " + NumberText(*spec.min) + ", got " + n.Scalar());
+    if (spec.max && v > *spec.max)
+      Fail(key, "must be <= " + NumberText(*spec.max) + ", got " + n.Scalar());
   }
   return value;
 }
@@ -277,7 +316,8 @@ Config Config::Section(std::string_view key) const {
 void Config::ApplyOverride(std::string_view assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0)
-    throw Error(ErrorCode::kConfig, "override '" + std::string(assignment) + "': expected key=value");
+    throw Error(ErrorCode::kConfig,
+                "override '" + std::string(assignment) + "': expected key=value");
   const std::string key(assignment.substr(0, eq));
   YAML::Node value;
   try {
@@ -285,6 +325,8 @@ void Config::ApplyOverride(std::string_view assignment) {
   } catch (const YAML::Exception& e) {
     throw Error(ErrorCode::kConfig, "override '" + std::string(assignment) + "': " + e.what());
   }
+  size_t nodes = 0;
+  CheckStructure(value, "override '" + std::string(assignment) + "'", 0, nodes);
   const auto parts = SplitKey(key);
   YAML::Node node = root_;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {

@@ -90,7 +90,9 @@ class FieldReader {
       Fail(name, "has dtype " + DtypeName(type.get()) + ", expected float32 or float64");
     }
     const size_t size = H5Tget_size(type.get());
-    if (size != 4 && size != 8) Fail(name, "has a " + std::to_string(size * 8) + "-bit float dtype, expected float32 or float64");
+    if (size != 4 && size != 8)
+      Fail(name,
+           "has a " + std::to_string(size * 8) + "-bit float dtype, expected float32 or float64");
     size_t width = 1;
     if (dims.size() == 2) {
       width = dims[1];
@@ -169,13 +171,18 @@ class FieldReader {
   static std::string DtypeName(hid_t type) {
     const size_t bits = H5Tget_size(type) * 8;
     switch (H5Tget_class(type)) {
-      case H5T_FLOAT: return "float" + std::to_string(bits);
+      case H5T_FLOAT:
+        return "float" + std::to_string(bits);
       case H5T_INTEGER:
         return (H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
-      case H5T_STRING: return "string";
-      case H5T_ENUM: return "enum";
-      case H5T_COMPOUND: return "compound";
-      default: return "an unsupported type";
+      case H5T_STRING:
+        return "string";
+      case H5T_ENUM:
+        return "enum";
+      case H5T_COMPOUND:
+        return "compound";
+      default:
+        return "an unsupported type";
     }
   }
 
@@ -184,6 +191,12 @@ class FieldReader {
     Handle attr = internal::Attribute(H5Aopen(file_, name, H5P_DEFAULT));
     Handle type = internal::Type(H5Aget_type(attr.get()));
     if (H5Tget_class(type.get()) != H5T_STRING) Fail(name, "attribute is not a string");
+    // H5Aread writes one string per element: an array attribute would overrun the one string
+    // read here.
+    {
+      Handle space = internal::Space(H5Aget_space(attr.get()));
+      if (H5Sget_simple_extent_npoints(space.get()) != 1) Fail(name, "attribute is not one string");
+    }
     if (H5Tis_variable_str(type.get()) > 0) {
       char* text = nullptr;
       Handle mem = internal::Type(H5Tcopy(H5T_C_S1));
@@ -286,13 +299,14 @@ DemoDataset ReadDataset(const std::string& path, const ReadOptions& options) {
     std::vector<hsize_t> obs_dims;
     r.Open("observations", &obs_dims);
     if (obs_dims.size() != 2) {
-      r.Fail("observations", "has shape " + FieldReader::Shape(obs_dims) +
-                                 ", expected 2 dimensions (N, obs_dim)");
+      r.Fail("observations",
+             "has shape " + FieldReader::Shape(obs_dims) + ", expected 2 dimensions (N, obs_dim)");
     }
     const size_t n = obs_dims[0];
     if (n == 0) r.Fail("observations", "has no rows");
     const std::string task = options.task_name.empty() ? "the task" : options.task_name;
-    if (options.expected_obs_dim > 0 && obs_dims[1] != static_cast<hsize_t>(options.expected_obs_dim)) {
+    if (options.expected_obs_dim > 0 &&
+        obs_dims[1] != static_cast<hsize_t>(options.expected_obs_dim)) {
       r.Fail("observations", "obs_dim " + std::to_string(obs_dims[1]) + " does not fit " + task +
                                  " (obs_dim " + std::to_string(options.expected_obs_dim) + ")");
     }
@@ -348,8 +362,9 @@ DemoDataset ReadDataset(const std::string& path, const ReadOptions& options) {
     DeriveNextObservations(&d);
     d.episode_returns.clear();  // episodes may have lost their last step
     if (d.size() == 0) {
-      throw Error(ErrorCode::kDataFile, path + ": field 'next_observations': missing, and no step "
-                                               "has a successor to derive it from");
+      throw Error(ErrorCode::kDataFile, path +
+                                            ": field 'next_observations': missing, and no step "
+                                            "has a successor to derive it from");
     }
   }
   Validate(d, path);

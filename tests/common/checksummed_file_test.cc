@@ -1,6 +1,7 @@
 #include "core/common/checksummed_file.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -68,6 +69,23 @@ TEST(ChecksummedFileTest, RoundTripAndEveryKindOfDamage) {
   int files = 0;
   for (auto& e : fs::directory_iterator(fs::path(path).parent_path())) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
+}
+
+// Found by tests/fuzz/fuzz_replay_checkpoint.cc: a damaged manifest's valid length of 2^42 bytes
+// was allocated before the file was read. It must be Error(kCorrupt) without the allocation.
+TEST(ChecksummedFileTest, ValidLengthBeyondTheFileIsCorruptWithoutAllocatingIt) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("apprentice_journal_huge_" + std::to_string(::getpid())))
+                               .string();
+  AppendChecksummedRecord(path, "APTEST01", 3, "payload");
+  try {
+    ReadChecksummedRecords(path, "APTEST01", 3, uint64_t{1} << 42);
+    ADD_FAILURE() << "a length beyond the file was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kCorrupt);
+    EXPECT_NE(std::string(e.what()).find("shorter"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(ChecksummedFileTest, JournalRecordsReadUpToTheValidLengthAndDamageNamesTheFile) {

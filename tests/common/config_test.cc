@@ -11,8 +11,8 @@ namespace apprentice {
 namespace {
 
 Config Sample() {
-  return Config::FromString("replay:\n  capacity: 1000\n  alpha: 0.6\nname: hopper\nsizes: [256, 256]\n",
-                            "test.yaml");
+  return Config::FromString(
+      "replay:\n  capacity: 1000\n  alpha: 0.6\nname: hopper\nsizes: [256, 256]\n", "test.yaml");
 }
 
 TEST(ConfigTest, ReadsTypedFields) {
@@ -34,7 +34,7 @@ TEST(ConfigTest, WrongTypeNamesFileAndField) {
     EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("'name'"), std::string::npos);
   }
-  EXPECT_THROW(c.Get<int>("replay.alpha"), Error);   // 0.6 is not an integer
+  EXPECT_THROW(c.Get<int>("replay.alpha"), Error);    // 0.6 is not an integer
   EXPECT_THROW(c.Get<int>("replay.nothing"), Error);  // required and missing
 }
 
@@ -64,6 +64,34 @@ TEST(ConfigTest, MalformedYamlAndMissingFileAreConfigErrors) {
   EXPECT_THROW(Config::LoadFile("/nonexistent/apprentice.yaml"), Error);
 }
 
+// Found by tests/fuzz/fuzz_config.cc: a non-scalar mapping key made LeafKeys() throw a
+// YAML::TypedBadConversion instead of an apprentice::Error. Such keys, too-deep nesting and alias
+// expansions into huge trees are all config errors at load time.
+TEST(ConfigTest, NonScalarKeysDeepNestingAndAliasBombsAreConfigErrors) {
+  auto code = [](const std::string& yaml) {
+    try {
+      Config::FromString(yaml, "fuzz.yaml");
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("fuzz.yaml"), std::string::npos) << e.what();
+      return e.code();
+    }
+    return ErrorCode::kInternal;  // loaded
+  };
+  EXPECT_EQ(code("a:\n  ? [x, y]\n  : 1\n"), ErrorCode::kConfig);
+  EXPECT_EQ(code("{[k]: 1}\n"), ErrorCode::kConfig);
+  EXPECT_EQ(code("a: " + std::string(100, '[') + std::string(100, ']') + "\n"), ErrorCode::kConfig);
+  std::string bomb = "l0: &l0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i < 8; ++i) {
+    bomb += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int j = 0; j < 10; ++j) bomb += (j ? ", *l" : "*l") + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  EXPECT_EQ(code(bomb), ErrorCode::kConfig);
+  Config c = Config::FromString("a: 1\n", "ok.yaml");
+  EXPECT_THROW(c.ApplyOverride("b={[k]: 1}"), Error);
+  EXPECT_EQ(code("base: &b {x: 1, y: [1, 2]}\nuse: *b\n"), ErrorCode::kInternal);
+}
+
 TEST(ConfigTest, HashChangesWithContent) {
   Config a = Sample(), b = Sample();
   EXPECT_EQ(a.Hash(), b.Hash());
@@ -72,18 +100,27 @@ TEST(ConfigTest, HashChangesWithContent) {
 }
 
 TEST(ConfigTest, DeclaredRangesAreCheckedWithAClearMessage) {
-  Config c = Config::FromString("learner: {batch_size: -64, gamma: 1.5, lr: .nan, ok: 3}\n", "t.yaml");
+  Config c =
+      Config::FromString("learner: {batch_size: -64, gamma: 1.5, lr: .nan, ok: 3}\n", "t.yaml");
   const Config l = c.Section("learner");
   // A negative count is named as such, not as "expected an integer".
-  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { l.Get<uint32_t>("batch_size", 256u, {"batch", 1}); }).find("must be >= 0, got -64"),
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] {
+              l.Get<uint32_t>("batch_size", 256u, {"batch", 1});
+            }).find("must be >= 0, got -64"),
             std::string::npos);
-  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { l.Get<int>("batch_size", 256, {"batch", 1}); }).find("must be >= 1, got -64"),
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] {
+              l.Get<int>("batch_size", 256, {"batch", 1});
+            }).find("must be >= 1, got -64"),
             std::string::npos);
-  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { l.Get<double>("gamma", 0.99, {"discount", 0, 1}); }).find("'learner.gamma': must be <= 1"),
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] {
+              l.Get<double>("gamma", 0.99, {"discount", 0, 1});
+            }).find("'learner.gamma': must be <= 1"),
             std::string::npos);
-  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { l.Get<double>("lr", 1e-3); }).find("finite"), std::string::npos);
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { l.Get<double>("lr", 1e-3); }).find("finite"),
+            std::string::npos);
   EXPECT_EQ(l.Get<int>("ok", 1, {"in range", 1, 3}), 3);
-  EXPECT_EQ(l.Get<int>("absent", 2, {"the default is not range-checked against the file", 1, 3}), 2);
+  EXPECT_EQ(l.Get<int>("absent", 2, {"the default is not range-checked against the file", 1, 3}),
+            2);
 }
 
 TEST(ConfigTest, TheKeyLogRecordsWhatReadersAskedForAcrossSections) {

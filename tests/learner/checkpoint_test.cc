@@ -1,13 +1,13 @@
 // Learner checkpoint files: round trip of every record type and of a whole agent (training
 // continues bit for bit), and detection of corrupt, truncated, padded and foreign files.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "core/common/config.h"
 #include "core/common/error.h"
 #include "learner/checkpoint_file.h"
 #include "learner/ddpgfd/agent.h"
@@ -31,7 +31,8 @@ class CheckpointTest : public ::testing::Test {
 
   std::vector<char> ReadBytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return std::vector<char>((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
   }
   void WriteBytes(const std::string& path, const std::vector<char>& bytes) {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -103,6 +104,27 @@ TEST_F(CheckpointTest, TruncatedPaddedAndForeignFilesAreCorrupt) {
   EXPECT_EQ(ReadCode(Path("missing.ckpt")), ErrorCode::kIo);
 }
 
+// A record size near 2^64 once made the bounds check (pos + size > payload) wrap and the reader
+// copy far past the file (found by tests/fuzz/fuzz_learner_checkpoint.cc): it must be corrupt.
+TEST_F(CheckpointTest, RecordSizeNearTheTopOfU64IsCorrupt) {
+  std::string payload;
+  auto put = [&](const auto& v) { payload.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(uint32_t{1});
+  payload += "a";
+  put(uint8_t{1});
+  put(~uint64_t{0} - 5);
+  std::string file = "APLRNCK1";
+  auto append = [&](const auto& v) { file.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  append(uint32_t{1});  // format version
+  append(uint32_t{1});  // records
+  append(uint64_t{payload.size()});
+  file += payload;
+  append(Fnv1a64(payload));
+  const std::string path = Path("huge-record.ckpt");
+  WriteBytes(path, std::vector<char>(file.begin(), file.end()));
+  EXPECT_EQ(ReadCode(path), ErrorCode::kCorrupt);
+}
+
 // Round trip of an agent after 5 updates; then 3 more updates on both. Without normalisation the
 // continuation is bit for bit; the normaliser travels as float statistics (as on the wire), so
 // with it the continuation agrees to float rounding.
@@ -113,7 +135,8 @@ void RoundTrip(const std::string& path, bool normalise) {
   policy::PolicyConfig pc = SmallPolicy(3, 2);
   pc.normalise_observations = normalise;
   ddpgfd::DdpgfdAgent a(s, pc, 3);
-  for (uint64_t i = 0; i < 5; ++i) a.Update(RandomBatch(16, 4, 3, 2, i), ddpgfd::UpdateMode::kTrain);
+  for (uint64_t i = 0; i < 5; ++i)
+    a.Update(RandomBatch(16, 4, 3, 2, i), ddpgfd::UpdateMode::kTrain);
   CheckpointWriter w;
   a.Save(w);
   w.WriteTo(path);
@@ -135,12 +158,18 @@ void RoundTrip(const std::string& path, bool normalise) {
     }
   }
   const float tol = normalise ? 1e-4f : 0.0f;
-  EXPECT_LE((a.policy().parameters().values() - b.policy().parameters().values()).cwiseAbs().maxCoeff(), tol);
-  EXPECT_LE((a.target_critic2().parameters().values() - b.target_critic2().parameters().values()).cwiseAbs().maxCoeff(),
+  EXPECT_LE(
+      (a.policy().parameters().values() - b.policy().parameters().values()).cwiseAbs().maxCoeff(),
+      tol);
+  EXPECT_LE((a.target_critic2().parameters().values() - b.target_critic2().parameters().values())
+                .cwiseAbs()
+                .maxCoeff(),
             tol);
 }
 
-TEST_F(CheckpointTest, AgentRoundTripContinuesTrainingExactly) { RoundTrip(Path("agent.ckpt"), false); }
+TEST_F(CheckpointTest, AgentRoundTripContinuesTrainingExactly) {
+  RoundTrip(Path("agent.ckpt"), false);
+}
 TEST_F(CheckpointTest, AgentRoundTripWithNormaliser) { RoundTrip(Path("agent-norm.ckpt"), true); }
 
 TEST_F(CheckpointTest, CheckpointOfOtherNetworksIsALayoutMismatch) {

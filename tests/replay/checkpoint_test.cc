@@ -9,6 +9,7 @@
 #include <random>
 #include <tuple>
 
+#include "core/common/checksummed_file.h"
 #include "core/common/error.h"
 #include "tests/replay/test_util.h"
 
@@ -305,6 +306,49 @@ TEST_F(CheckpointTest, RestoreRejectsMismatchedDims) {
   o.obs_dim = 4;
   Table other(o);
   EXPECT_THROW(other.Restore(states[0]), Error);
+}
+
+// A manifest written by hand: one table "t" (obs 2, act 1, no log-probs) with the given key range,
+// an empty demos file "t.demos" and `log_count` log references (none written).
+std::string HandMadeManifest(const std::string& path, uint64_t next_key, uint32_t log_count) {
+  PayloadWriter w;
+  w.Put<uint64_t>(1);  // generation
+  w.Put<uint32_t>(1);  // tables
+  w.PutBytes("t");
+  w.PutBytes("uniform");
+  w.Put<uint32_t>(2);
+  w.Put<uint32_t>(1);
+  w.Put<uint64_t>(16);  // capacity
+  w.Put<double>(0.6);
+  w.Put<uint8_t>(0);
+  w.Put<uint64_t>(0);  // demo_count
+  w.Put<uint64_t>(0);  // oldest_key
+  w.Put<uint64_t>(next_key);
+  w.Put<uint64_t>(0);  // streams
+  w.Put<double>(1.0);
+  for (int i = 0; i < 3 + 15; ++i) w.Put<uint64_t>(0);  // limiter counts, stats
+  w.Put<uint32_t>(0);                                   // reject reasons
+  w.Put<uint64_t>(0);                                   // demo weights
+  w.PutBytes("t.demos");
+  w.Put<uint32_t>(log_count);
+  WriteChecksummedFile(path, "APRPLAY2", 2, w.str());
+  PayloadWriter demos;
+  for (int column = 0; column < 10; ++column) demos.Put<uint64_t>(0);
+  WriteChecksummedFile(path + ".journal/t.demos", "APRDEMOS", 2, demos.str());
+  return path;
+}
+
+// Counts from a damaged manifest once sized allocations before anything checked them (found by
+// tests/fuzz/fuzz_replay_checkpoint.cc): 2^32 − 1 log references, or 2^40 agent rows with no
+// journal behind them, threw std::bad_alloc / length_error. Both must be Error(kCorrupt).
+TEST_F(CheckpointTest, LogCountBeyondTheManifestIsCorrupt) {
+  HandMadeManifest(path_, 0, ~uint32_t{0});
+  ExpectCorrupt("log count");
+}
+
+TEST_F(CheckpointTest, AgentRowsBeyondTheJournalAreCorrupt) {
+  HandMadeManifest(path_, uint64_t{1} << 40, 0);
+  ExpectCorrupt("exceed what the journal holds");
 }
 
 }  // namespace
