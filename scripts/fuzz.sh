@@ -59,10 +59,11 @@ for t in $targets; do
   # HDF5 keeps allocations of its own past a file's close (found on valid files too): leak
   # checking that target would only report the library.
   extra=()
-  [ "$t" = fuzz_demos_reader ] && extra=(-detect_leaks=0)
+  asan=$ASAN_OPTIONS
+  [ "$t" = fuzz_demos_reader ] && extra=(-detect_leaks=0) && asan=$asan:detect_leaks=0
   dirs=("$work")
   [ -d "$seeds" ] && dirs+=("$seeds")
-  "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -malloc_limit_mb=2048 \
+  ASAN_OPTIONS=$asan "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -malloc_limit_mb=2048 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" "${extra[@]}" \
     "${dirs[@]}" >"$out" 2>&1
   rc=$?
@@ -71,9 +72,13 @@ for t in $targets; do
   execs=${execs:-0}
   total_execs=$((total_execs + execs))
   count=$((count + 1))
-  if [ "$rc" -ne 0 ] && grep -m 1 -E '^ +#[0-9]+ ' "$out" | grep -q 'libhdf5'; then
-    # The fault is inside HDF5 itself (Debian's 1.10 on a malformed file): reported and kept,
-    # not counted as a project crash.
+  # The first stack frame that is not the sanitizer, libFuzzer (unsymbolised frames of the
+  # target binary) or libc: where the fault is.
+  first=$(grep -E '^ +#[0-9]+ ' "$out" | grep -v -e "/${bin##*/}+0x" -e 'libc\.so' \
+    | head -n 1)
+  if [ "$rc" -ne 0 ] && [[ $first == *libhdf5* ]]; then
+    # The fault is inside HDF5 itself (Debian's 1.10 on a malformed file: a crash or a hang):
+    # reported and kept, not counted as a project crash.
     library_crashes=$((library_crashes + 1))
     echo "$t: execs=$execs HDF5 library crash (exit $rc, inside libhdf5); log $out"
     grep -m 1 -E 'ERROR: (AddressSanitizer|libFuzzer)' "$out" | sed 's/^/  /'
