@@ -8,10 +8,13 @@
 #   RESULT fuzz targets=N execs=TOTAL crashes=K
 # Exit 0 when no target crashed, 1 when one did, 2 when it could not build.
 #   scripts/fuzz.sh [SECONDS]
+#   scripts/fuzz.sh --build-only     build the targets, run nothing (scripts/setup.sh does this)
 # Environment: FUZZ_TARGETS (space-separated names, default all), FUZZ_BUILD_JOBS (default 2),
 # FUZZ_BUILD_DIR (default build-fuzz).
 set -uo pipefail
 cd "$(dirname "$0")/.."
+build_only=0
+if [ "${1:-}" = --build-only ]; then build_only=1; shift; fi
 seconds=${1:-60}
 case "$seconds" in '' | *[!0-9]* | 0) echo "fuzz.sh: SECONDS must be a whole number >= 1" >&2; exit 2 ;; esac
 build=${FUZZ_BUILD_DIR:-build-fuzz}
@@ -38,6 +41,7 @@ fi
 cmake --build "$build" -j"$jobs" --target apprentice_fuzzers >>"$log" 2>&1 || {
   echo "fuzz.sh: build failed; see $log" >&2; tail -n 30 "$log" >&2; exit 2; }
 echo "fuzz.sh: built in $((SECONDS - start)) s"
+[ "$build_only" = 1 ] && exit 0
 
 targets=${FUZZ_TARGETS:-$(cd "$build/fuzz" && ls fuzz_* 2>/dev/null | tr '\n' ' ')}
 [ -n "$targets" ] || { echo "fuzz.sh: no targets in $build/fuzz" >&2; exit 2; }

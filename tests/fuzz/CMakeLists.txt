@@ -22,6 +22,8 @@ apprentice_fuzzer(fuzz_replay_checkpoint SOURCES fuzz_replay_checkpoint.cc DEPS 
 apprentice_fuzzer(fuzz_policy_file SOURCES fuzz_policy_file.cc DEPS apprentice_policy)
 apprentice_fuzzer(fuzz_dds_validation SOURCES fuzz_dds_validation.cc DEPS apprentice_dds)
 apprentice_fuzzer(fuzz_chunk_validation SOURCES fuzz_chunk_validation.cc DEPS apprentice_replay)
+apprentice_fuzzer(fuzz_discriminator_state SOURCES fuzz_discriminator_state.cc
+  DEPS apprentice_discriminator_training)
 
 # The seed corpus generator (tests/fuzz/corpus/ was made with it): a plain program.
 add_executable(apprentice_fuzz_corpus make_corpus.cc ${learner_checkpoint})

@@ -1,5 +1,5 @@
-// The replay server's chunk validation (replay_server/chunk_validation.h ValidateChunk) on a
-// ChunkView built from the input:
+// Chunk validation (core/replay/chunk_validation.h ValidateChunk, what the DDS edge and the
+// replay tables run) on a ChunkView built from the input:
 //   u32 obs_dim · u32 act_dim · u32 num_steps · u32 max_steps · u8 evaluation · u32 table obs_dim
 //   · u32 table act_dim · then, for each array in ChunkView order, u32 length · elements.
 // Every span points at a buffer of exactly its length, as a DDS sample's sequences would.
@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "replay_server/chunk_validation.h"
+#include "core/replay/chunk_validation.h"
 
 namespace {
 
@@ -69,6 +69,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   c.step_flags = flags;
   c.boundary_steps = boundaries;
   c.boundary_next_observations = bnext;
-  (void)apprentice::replay::ValidateChunk(c, table_obs_dim, table_act_dim, max_steps);
+  apprentice::replay::ChunkLimits limits;
+  limits.obs_dim = table_obs_dim;
+  limits.act_dim = table_act_dim;
+  limits.max_steps = max_steps;
+  (void)apprentice::replay::ValidateChunk(c, limits);
   return 0;
 }
