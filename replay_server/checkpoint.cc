@@ -395,10 +395,11 @@ std::vector<TableState> ReadCheckpoint(const std::string& path) {
     }
     const size_t demos = static_cast<size_t>(s.demo_count);
     // Every agent row in [oldest, next) comes from a journal record, which stores at least its
-    // columns, flag, policy version and weight: rows beyond what the logs' valid bytes can hold
-    // are damage, and must be rejected before the columns are sized by them.
+    // columns (obs, action, reward, dense reward, [log-prob]), flag (u8), policy version (u32)
+    // and weight (f32): rows beyond what the logs' valid bytes can hold are damage, and must be
+    // rejected before the columns are sized by them.
     const uint64_t row_bytes = sizeof(float) * (uint64_t{od} + ad + 3 + (logp ? 1 : 0)) +
-                               sizeof(uint8_t) + sizeof(uint64_t);
+                               sizeof(uint8_t) + sizeof(uint32_t);
     uint64_t journal_bytes = 0;
     for (const LogRef& l : logs) {
       std::error_code ec;

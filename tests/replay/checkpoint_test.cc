@@ -346,6 +346,24 @@ TEST_F(CheckpointTest, LogCountBeyondTheManifestIsCorrupt) {
   ExpectCorrupt("log count");
 }
 
+// The journal-size bound on the key range must hold for the leanest rows: long chunks (one
+// boundary record each) of Hopper dims.
+TEST_F(CheckpointTest, LongChunksOfWideRowsReadBack) {
+  TableOptions o;
+  o.obs_dim = 11;
+  o.act_dim = 3;
+  o.capacity = 1000;
+  o.max_chunk_steps = 200;
+  Table table(o);
+  for (int c = 0; c < 4; ++c) {
+    auto chunk = testing::MakeChunk(11, 3, 150, 150.0f * c, c == 0);
+    table.Insert(chunk.view(), 10ms);
+  }
+  CheckpointStore store(path_);
+  store.Write({&table});
+  ExpectSameState(ReadCheckpoint(path_)[0], table.Checkpoint());
+}
+
 TEST_F(CheckpointTest, AgentRowsBeyondTheJournalAreCorrupt) {
   HandMadeManifest(path_, uint64_t{1} << 40, 0);
   ExpectCorrupt("exceed what the journal holds");
