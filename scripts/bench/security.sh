@@ -3,7 +3,7 @@
 # Usage: bench.sh security [FUZZ_SECONDS]
 #
 #  - tests/cluster/hostile_test.sh plain and secure (each a short default-config run on one core
-#    with tests/cluster/hostile_peer publishing every forgery of issue 16): forged_fatal_plain is 1
+#    with tests/cluster/hostile_peer publishing every forgery of the README's threat model): forged_fatal_plain is 1
 #    when the plain run did not reach its budget with exit 0, forged_accepted_secure counts forged
 #    samples that reached a secure process, crashes the process deaths in both;
 #  - secure_chunk_ratio: secure / plain trajectory chunk rate, from a short

@@ -1,6 +1,6 @@
 // A hostile participant of a run (tests/cluster/hostile_test.sh): it joins the run's DDS domain
-// and partition like any process and, for a bounded time, publishes the forgeries of issue 16's
-// "Why": BAD_REQUEST replies with the learner's request ids (and replies to ids it never sent),
+// and partition like any process and, for a bounded time, publishes the forgeries the README's
+// threat model names: BAD_REQUEST replies with the learner's request ids (and replies to ids it never sent),
 // policy weights with a huge version, reward-1 chunks, a chunk spoofed as actor-0 with
 // incarnation UINT64_MAX − 1, FLT_MAX and 1e30 priorities, a sample request flood, and malformed
 // samples of every type. What it learns (the learner's request ids and incarnation, sampled

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A hostile participant (hostile_peer) on the DDS domain and partition of a running cluster (the
-# default config, one core, a short time budget) publishes every forgery of issue 16 for 15 s.
+# default config, one core, a short time budget) publishes every forgery of the README's threat model (Security) for 15 s.
 #   plain:  without DDS Security. No process crashes, the run reaches its budget with exit 0, the
 #           forged policy version is never adopted, actor-0's real chunks are still inserted, and
 #           every process counts (stats, monitor columns) and logs its rejects. Then, in a second
