@@ -179,20 +179,14 @@ class Reader {
   template <typename F, typename G>
   size_t TakeValidBatch(Validator<T>& validator, F&& on_batch, G&& on_rejected_seen) {
     batch_.clear();
-    const dds_return_t n =
-        CheckDds(dds_take(handle_, slots_.samples(), slots_.infos(), slots_.size(), slots_.size()),
-                 std::string("taking from ") + topic_name_);
-    for (dds_return_t i = 0; i < n; ++i) {
-      const dds_sample_info_t& info = slots_.infos()[i];
-      if (!info.valid_data) continue;
-      const T& sample = *static_cast<const T*>(slots_.sample(i));
+    TakeWithInfo([&](const T& sample, const dds_sample_info_t& info) {
       const bool seen = info.sample_state == DDS_SST_READ;
       if (validator.Accept(sample)) {
         batch_.push_back({&sample, seen});
       } else if (seen) {
         on_rejected_seen(sample);
       }
-    }
+    });
     if (!batch_.empty()) on_batch(std::span<const Taken>(batch_.data(), batch_.size()));
     return batch_.size();
   }
