@@ -45,11 +45,12 @@ learner:
   checkpoint: {every_s: 0}
 )");
   dds::Node node({0, c.run(), "test-observer"});
+  testing::RunObserver observer(node);
   testing::StartCluster(c, 1);
   Observed o;
   // Stops at return 500 (15–20 s here); the long cap is for a loaded machine, where the
   // learner gets fewer updates per second of wall clock.
-  const double wall = testing::Watch(node, o, 240s, [](const Observed& o) {
+  const double wall = testing::Watch(observer, o, 240s, [](const Observed& o) {
     return o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; }) >= 500;
   });
   const double best = o.eval.Best(3, [](const EvalTracker::Round& r) { return r.dense; });

@@ -25,20 +25,31 @@ struct Observed {
   double wait_fraction_sum = 0;
 };
 
+// The test's readers of evaluation episodes and learner stats. Make it before StartCluster:
+// both topics are volatile, so a reader made after the evaluator's first round (which can come
+// a second after the start) would never see it.
+struct RunObserver {
+  explicit RunObserver(dds::Node& node)
+      : episodes(node, dds::TopicTraits<dds::EpisodeResult>::kName, dds::TopicKind::kControl, {},
+                 256),
+        stats(node),
+        episode_check(node.run_id(), {}, nullptr),
+        stats_check(node.run_id(), {}, nullptr) {}
+  dds::Reader<dds::EpisodeResult> episodes;
+  dds::Reader<dds::LearnerStats> stats;
+  dds::Validator<dds::EpisodeResult> episode_check;
+  dds::Validator<dds::LearnerStats> stats_check;
+};
+
 // Watches the run until done(observed) or the deadline; returns the wall seconds taken.
 template <typename Done>
-inline double Watch(dds::Node& node, Observed& o, std::chrono::seconds limit, Done done) {
-  dds::Reader<dds::EpisodeResult> episodes(node, dds::TopicTraits<dds::EpisodeResult>::kName,
-                                           dds::TopicKind::kControl, {}, 256);
-  dds::Reader<dds::LearnerStats> stats(node);
-  dds::Validator<dds::EpisodeResult> ve(node.run_id(), {}, nullptr);
-  dds::Validator<dds::LearnerStats> vs(node.run_id(), {}, nullptr);
+inline double Watch(RunObserver& r, Observed& o, std::chrono::seconds limit, Done done) {
   const auto start = Clock::now();
   auto last_print = start;
   while (Clock::now() - start < limit) {
-    episodes.Wait(200ms);
-    episodes.TakeValid(ve, [&](const dds::EpisodeResult& e) { o.eval.Add(e); });
-    stats.TakeValid(vs, [&](const dds::LearnerStats& s) {
+    r.episodes.Wait(200ms);
+    r.episodes.TakeValid(r.episode_check, [&](const dds::EpisodeResult& e) { o.eval.Add(e); });
+    r.stats.TakeValid(r.stats_check, [&](const dds::LearnerStats& s) {
       o.env_steps = s.env_steps;
       o.updates = s.updates;
       o.policy_version = s.policy_version;
