@@ -53,12 +53,10 @@ int main(int argc, char** argv) {
     options.allow_fresh = common.allow_fresh;
     dds::Node node({runtime::DomainId(config), runtime::RunName(config),
                     runtime::SenderId(common, "learner")});
-    if (const std::string id = runtime::ReadDdsTrust(config).learner_id;
-        !id.empty() && id != node.sender_id())
-      spdlog::warn(
-          "this learner is '{}' but dds.learner_id is '{}': actors will ignore its weights and the "
-          "replay server its sample requests (start it with --id {})",
-          node.sender_id(), id, id);
+    runtime::WarnIfUntrusted(node.sender_id(), runtime::ReadDdsTrust(config).learner_id, "learner",
+                             "dds.learner_id",
+                             "actors will ignore its weights and the replay server its sample "
+                             "requests");
     learner::RunLearner(node, config, options);
     return 0;
   });

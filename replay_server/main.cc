@@ -40,12 +40,9 @@ int main(int argc, char** argv) {
     service_config.resumed = resume;
     dds::Node node(
         {runtime::DomainId(config), runtime::RunName(config), runtime::SenderId(common, "replay")});
-    if (const std::string id = runtime::ReadDdsTrust(config).replay_id;
-        !id.empty() && id != node.sender_id())
-      spdlog::warn(
-          "this replay server is '{}' but dds.replay_id is '{}': the learner will ignore its "
-          "replies (start it with --id {})",
-          node.sender_id(), id, id);
+    runtime::WarnIfUntrusted(node.sender_id(), runtime::ReadDdsTrust(config).replay_id,
+                             "replay server", "dds.replay_id",
+                             "the learner will ignore its replies");
     replay::ReplayService service(node, service_config);
     if (resume) {
       if (service_config.checkpoint_path.empty()) {

@@ -1,5 +1,7 @@
 #include "core/runtime/config_check.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <sstream>
@@ -168,6 +170,13 @@ DdsTrust ReadDdsTrust(const Config& config) {
              1, 86400});
   dds::SetMaxClockSkew(std::chrono::nanoseconds(static_cast<int64_t>(t.max_clock_skew_s * 1e9)));
   return t;
+}
+
+void WarnIfUntrusted(const std::string& sender_id, const std::string& trusted_id, const char* role,
+                     const char* key, const char* ignored) {
+  if (trusted_id.empty() || trusted_id == sender_id) return;
+  spdlog::warn("this {} is '{}' but {} is '{}': {} (start it with --id {})", role, sender_id, key,
+               trusted_id, ignored, trusted_id);
 }
 
 }  // namespace apprentice::runtime

@@ -63,4 +63,10 @@ struct DdsTrust {
 // skew bound of header validation (dds::SetMaxClockSkew).
 DdsTrust ReadDdsTrust(const Config& config);
 
+// Warns when a process that others trust by sender id runs under another id: `trusted_id` is
+// the configured one (dds.learner_id or dds.replay_id; "" trusts anyone), `role` names the
+// process ("learner"), `key` the config key and `ignored` what the others will then ignore.
+void WarnIfUntrusted(const std::string& sender_id, const std::string& trusted_id, const char* role,
+                     const char* key, const char* ignored);
+
 }  // namespace apprentice::runtime

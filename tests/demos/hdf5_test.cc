@@ -2,7 +2,6 @@
 // the HDF5 C API directly, the way a foreign tool (h5py, D4RL) would have written them.
 #include <gtest/gtest.h>
 #include <hdf5.h>
-#include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -21,6 +20,7 @@
 #include "core/common/error.h"
 #include "core/demos/reader.h"
 #include "core/demos/writer.h"
+#include "tests/common/log_capture.h"
 
 namespace apprentice::demos {
 namespace {
@@ -81,8 +81,8 @@ void Replace(const std::string& path, const char* name, hid_t file_type, hid_t m
   H5Fclose(f);
 }
 
-void ExpectReadError(const std::string& path, const std::string& field,
-                     const std::string& detail, const ReadOptions& options = {}) {
+void ExpectReadError(const std::string& path, const std::string& field, const std::string& detail,
+                     const ReadOptions& options = {}) {
   try {
     ReadDataset(path, options);
     FAIL() << "expected an error on field " << field;
@@ -211,20 +211,7 @@ void Overwrite(const std::string& path, const char* name, hid_t mem_type, const 
   H5Fclose(f);
 }
 
-// Captures what the default logger prints while alive.
-class LogCapture {
- public:
-  LogCapture() : old_(spdlog::default_logger()) {
-    auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(out_);
-    spdlog::set_default_logger(std::make_shared<spdlog::logger>("capture", sink));
-  }
-  ~LogCapture() { spdlog::set_default_logger(old_); }
-  std::string text() const { return out_.str(); }
-
- private:
-  std::ostringstream out_;
-  std::shared_ptr<spdlog::logger> old_;
-};
+using apprentice::testing::LogCapture;
 
 TEST_F(DemosHdf5Test, EveryDatasetCarriesAChecksum) {
   const std::string path = Path("sums.h5");

@@ -4,13 +4,14 @@
 #include <thread>
 
 #include "core/common/error.h"
-#include "tests/common/config_error.h"
 #include "core/dds/sequence.h"
 #include "core/dds/writer.h"
 #include "core/runtime/config_check.h"
 #include "core/runtime/control_listener.h"
 #include "core/runtime/process_options.h"
 #include "core/runtime/run_config_channel.h"
+#include "tests/common/config_error.h"
+#include "tests/common/log_capture.h"
 #include "tests/common/subprocess.h"
 
 namespace apprentice::runtime {
@@ -77,7 +78,8 @@ TEST(RunConfigChannelTest, LateJoinerReadsTheConfig) {
 
 TEST(ConfigCheckTest, UnreadFieldsAreRejectedWithTheClosestKey) {
   const Config c = Config::FromString(
-      "learner: {batch_size: 64, batch_szie: 32, lambda2: 0.1, shaping: {lamda1: 0.2}}\nactor: {envs: 2}\n",
+      "learner: {batch_size: 64, batch_szie: 32, lambda2: 0.1, shaping: {lamda1: 0.2}}\nactor: "
+      "{envs: 2}\n",
       "cfg.yaml");
   const Config l = c.Section("learner");
   l.Get<int>("batch_size", 256);
@@ -86,9 +88,12 @@ TEST(ConfigCheckTest, UnreadFieldsAreRejectedWithTheClosestKey) {
     RejectUnreadKeys(c, {"learner"}, {{"the on-policy learners", {"learner.lambda2"}}});
   });
   EXPECT_NE(e.find("cfg.yaml"), std::string::npos) << e;
-  EXPECT_NE(e.find("unknown field 'learner.batch_szie' (did you mean 'learner.batch_size'?)"), std::string::npos) << e;
-  EXPECT_NE(e.find("unknown field 'learner.shaping.lamda1' (did you mean 'learner.shaping.lambda1'?)"),
+  EXPECT_NE(e.find("unknown field 'learner.batch_szie' (did you mean 'learner.batch_size'?)"),
             std::string::npos)
+      << e;
+  EXPECT_NE(
+      e.find("unknown field 'learner.shaping.lamda1' (did you mean 'learner.shaping.lambda1'?)"),
+      std::string::npos)
       << e;
   EXPECT_NE(e.find("'learner.lambda2' belongs to the on-policy learners"), std::string::npos) << e;
   // Sections this process does not own are left to their readers.
@@ -96,22 +101,42 @@ TEST(ConfigCheckTest, UnreadFieldsAreRejectedWithTheClosestKey) {
 }
 
 TEST(ConfigCheckTest, EveryFieldReadPassesAndUnknownSectionsFail) {
-  const Config c = Config::FromString("run: {name: r, seed: 3}\nbudget: {env_steps: 10}\n", "cfg.yaml");
+  const Config c =
+      Config::FromString("run: {name: r, seed: 3}\nbudget: {env_steps: 10}\n", "cfg.yaml");
   const SharedSettings s = ReadSharedSettings(c);
   EXPECT_EQ(s.seed, 3u);
   EXPECT_EQ(s.budget_env_steps, 10u);
   EXPECT_NO_THROW(RejectUnreadKeys(c, {"run", "budget"}));
   EXPECT_NO_THROW(RejectUnknownSections(c));
   const Config bad = Config::FromString("run: {name: r}\nlearnr: {batch_size: 3}\n", "cfg.yaml");
-  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] { RejectUnknownSections(bad); }).find("unknown section 'learnr' (did you mean 'learner'?)"),
+  EXPECT_NE(apprentice::testing::ConfigErrorOf([&] {
+              RejectUnknownSections(bad);
+            }).find("unknown section 'learnr' (did you mean 'learner'?)"),
             std::string::npos);
+}
+
+TEST(ConfigCheckTest, WarnsWhenATrustedProcessRunsUnderAnotherId) {
+  {
+    apprentice::testing::LogCapture log;
+    runtime::WarnIfUntrusted("learner-2", "learner", "learner", "dds.learner_id",
+                             "actors will ignore its weights");
+    EXPECT_NE(log.text().find("this learner is 'learner-2' but dds.learner_id is 'learner': "
+                              "actors will ignore its weights (start it with --id learner)"),
+              std::string::npos)
+        << log.text();
+  }
+  apprentice::testing::LogCapture log;
+  runtime::WarnIfUntrusted("learner", "learner", "learner", "dds.learner_id", "-");
+  runtime::WarnIfUntrusted("anyone", "", "learner", "dds.learner_id", "-");
+  EXPECT_EQ(log.text(), "") << "the trusted id itself, or trust in anyone, is no reason to warn";
 }
 
 TEST(ConfigCheckTest, DescribeListsDeclaredKeys) {
   const Config c = Config::FromString("run: {name: r}\n", "cfg.yaml");
   ReadSharedSettings(c);
   const std::string table = DescribeKeys(c.key_log(), {"budget"});
-  EXPECT_NE(table.find("| `budget.env_steps` | non-negative integer | 0 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| `budget.env_steps` | non-negative integer | 0 |"), std::string::npos)
+      << table;
   EXPECT_EQ(table.find("run.name"), std::string::npos) << table;
 }
 
