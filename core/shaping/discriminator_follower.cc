@@ -26,6 +26,17 @@ DiscriminatorFollower::DiscriminatorFollower(dds::Node& node, DiscriminatorModel
       options_(options),
       last_(std::chrono::steady_clock::now()) {}
 
+bool DiscriminatorFollower::PollAndLog() {
+  const bool loaded = Poll();
+  if (loaded && loads_ == 1) spdlog::info("discriminator weights {}: shaping on", Describe());
+  const bool now_stale = stale();
+  if (now_stale && !warned_stale_)
+    spdlog::warn("{}: training goes on with these weights", Describe());
+  if (!now_stale && warned_stale_) spdlog::info("{}: discriminator back", Describe());
+  warned_stale_ = now_stale;
+  return loaded;
+}
+
 bool DiscriminatorFollower::Poll() {
   bool loaded = false;
   reader_.TakeValid(validator_, [&](const dds::DiscriminatorWeights& w) {

@@ -32,6 +32,9 @@ class DiscriminatorFollower {
 
   // Takes every waiting sample; loads the newest valid one. True when new weights were loaded.
   bool Poll();
+  // Poll(), and logs what a learner's operator needs to know: the first weights (shaping starts),
+  // the weights turning stale (training goes on with them) and the server coming back.
+  bool PollAndLog();
   // Waits up to timeout for the first weights (polling); true once some are loaded.
   bool WaitForFirst(std::chrono::milliseconds timeout);
 
@@ -55,6 +58,7 @@ class DiscriminatorFollower {
   DiscriminatorModel& model_;
   FollowerOptions options_;
   uint64_t version_ = 0, updates_ = 0, loads_ = 0, incarnation_ = 0;
+  bool warned_stale_ = false;
   std::chrono::steady_clock::time_point last_;
 };
 

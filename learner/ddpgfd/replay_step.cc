@@ -208,14 +208,8 @@ class ReplayStep final : public LearnerAlgorithm {
   }
 
   void PollDiscriminator() {
-    if (follower_->Poll() && follower_->loads() == 1)
-      spdlog::info("discriminator weights {}: shaping on (after {} unshaped updates)",
-                   follower_->Describe(), unshaped_updates_);
-    const bool stale = follower_->stale();
-    if (stale && !warned_stale_)
-      spdlog::warn("{}: training goes on with these weights", follower_->Describe());
-    if (!stale && warned_stale_) spdlog::info("{}: discriminator back", follower_->Describe());
-    warned_stale_ = stale;
+    if (follower_->PollAndLog() && follower_->loads() == 1)
+      spdlog::info("shaping starts after {} unshaped updates", unshaped_updates_);
   }
 
   void Record(const UpdateReport& r) {
@@ -397,7 +391,7 @@ class ReplayStep final : public LearnerAlgorithm {
   WindowMean mean_bonus_, mean_term_;
   double lambda1_ = 0, mean_bonus_last_ = 0;
   uint64_t discriminator_version_ = 0, shaped_updates_ = 0, unshaped_updates_ = 0;
-  bool shaped_ = false, warned_stale_ = false;
+  bool shaped_ = false;
   WindowMean critic_loss_, critic_loss_1_, critic_loss_n_, actor_loss_, bc_loss_, q_filter_,
       mean_q_, td_, priority_, demo_fraction_, critic_grad_, actor_grad_;
   Clock::time_point last_stats_time_ = Clock::now();

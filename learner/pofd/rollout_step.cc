@@ -99,7 +99,7 @@ class RolloutStep final : public LearnerAlgorithm {
   }
 
   void Poll() override {
-    if (follower_) PollDiscriminator();
+    if (follower_) follower_->PollAndLog();
   }
 
   PolicySnapshot Policy() override {
@@ -190,15 +190,6 @@ class RolloutStep final : public LearnerAlgorithm {
     batch_.Clear();
     ++counters_.iterations;
     return true;
-  }
-
-  void PollDiscriminator() {
-    follower_->Poll();
-    const bool stale = follower_->stale();
-    if (stale && !warned_stale_)
-      spdlog::warn("{}: training goes on with these weights", follower_->Describe());
-    if (!stale && warned_stale_) spdlog::info("{}: discriminator back", follower_->Describe());
-    warned_stale_ = stale;
   }
 
  public:
@@ -311,7 +302,7 @@ class RolloutStep final : public LearnerAlgorithm {
          mean_dense_reward_ = 0;
   double wait_s_ = 0;
   uint64_t discriminator_version_ = 0, nonfinite_ = 0;
-  bool warned_stale_ = false, shaped_ = false;
+  bool shaped_ = false;
   Clock::time_point start_ = Clock::now(), last_batch_ = Clock::now();
 };
 
