@@ -1,0 +1,19 @@
+# POfD with TRPO on sparse Humanoid (TYPE3, +1 per unit of torso x) from one demonstration (POfD's
+# table, Kang et al. 2018: demonstration 2800.05, POfD 9823.43 on the dense return).
+run: {name: humanoid-sparse3-pofd-trpo, seed: 1}
+dds: {domain: 0}
+task: {name: humanoid-sparse3}
+algorithm: pofd-trpo
+demos: {path: demos/pofd/humanoid-sparse3.h5, episodes: 1}
+actor: {envs: 8, chunk_length: 64}
+evaluator: {episodes: 5}
+learner:
+  batch_steps: 2048
+  max_policy_lag: 1
+  gamma: 0.995
+  gae_lambda: 0.97
+  lambda2: 0.0
+  shaping: {lambda1: 0.1}
+  trpo: {max_kl: 0.01, cg_iters: 10, cg_damping: 0.1}
+discriminator: {hidden: [100, 100], batch_size: 256, round_steps: 2048, updates_per_round: 10, window_steps: 8192}
+budget: {env_steps: 3000000, wall_s: 7200}

@@ -1,0 +1,20 @@
+# POfD with PPO on sparse Reacher (TYPE1, +1 once within 0.01 of the target 5 steps) from one
+# demonstration (POfD's table, Kang et al. 2018: demonstration 0.73, POfD 0.86 on the success-rate
+# return).
+run: {name: reacher-sparse1-pofd-ppo, seed: 1}
+dds: {domain: 0}
+task: {name: reacher-sparse1}
+algorithm: pofd-ppo
+demos: {path: demos/pofd/reacher-sparse1.h5, episodes: 1}
+actor: {envs: 8, chunk_length: 64}
+evaluator: {episodes: 5}
+learner:
+  batch_steps: 2048
+  max_policy_lag: 1
+  gamma: 0.995
+  gae_lambda: 0.97
+  lambda2: 0.0
+  shaping: {lambda1: 0.1}
+  ppo: {clip: 0.2, epochs: 10, minibatch: 64, learning_rate: 3.0e-4}
+discriminator: {hidden: [100, 100], batch_size: 256, round_steps: 2048, updates_per_round: 10, window_steps: 8192}
+budget: {env_steps: 1000000, wall_s: 7200}

@@ -1,0 +1,16 @@
+# PPO baseline (λ1 = 0: no discriminator, no demonstrations) on sparse Reacher (TYPE1, +1 once
+# within 0.01 of the target 5 steps), for POfD's comparison (Kang et al. 2018).
+run: {name: reacher-sparse1-ppo, seed: 1}
+dds: {domain: 0}
+task: {name: reacher-sparse1}
+algorithm: ppo
+actor: {envs: 8, chunk_length: 64}
+evaluator: {episodes: 5}
+learner:
+  batch_steps: 2048
+  max_policy_lag: 1
+  gamma: 0.995
+  gae_lambda: 0.97
+  lambda2: 0.0
+  ppo: {clip: 0.2, epochs: 10, minibatch: 64, learning_rate: 3.0e-4}
+budget: {env_steps: 1000000, wall_s: 7200}
