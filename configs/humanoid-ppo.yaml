@@ -1,8 +1,8 @@
 # PPO on dense Humanoid: the demonstrator for the sparse-Humanoid experiments. POfD's
 # demonstrations (Kang et al. 2018) came from an expert trained on the dense reward;
 # scripts/train_expert.sh trains this config over the cluster and snapshots it on every new best
-# evaluation; an early, weaker snapshot recorded with action noise on humanoid-sparse3 gives the
-# imperfect demonstration in demos/pofd/ (demos/pofd/README.md):
+# evaluation; a snapshot near POfD's demonstration return (2800) recorded with action noise on
+# humanoid-sparse3 is to give the imperfect demonstration (none yet: demos/pofd/README.md):
 #   SPARSE_TASK=humanoid-sparse3 scripts/train_expert.sh humanoid 3000000
 run: {name: humanoid-ppo, seed: 1}
 dds: {domain: 0}
