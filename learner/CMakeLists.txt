@@ -1,14 +1,13 @@
 # The learner: the algorithm table and the one learner loop, common infrastructure (sampling
 # with prefetch, weights and stats publication, checkpoint files), the off-policy actor–critic
 # steps in ddpgfd/, the on-policy steps in pofd/, and the thin process main.
-# What both families publish the same way, linked by both (pofd/ is built next).
+# What both families publish and save the same way, linked by both (pofd/ is built next).
 apprentice_library(apprentice_learner_common
-  SOURCES weights_publisher.cc
+  SOURCES weights_publisher.cc checkpoint_file.cc
   DEPS apprentice_nets apprentice_dds)
 add_subdirectory(pofd)
 apprentice_library(apprentice_learner
   SOURCES
-    checkpoint_file.cc
     sample_client.cc
     learner_stats.cc
     ddpgfd/settings.cc

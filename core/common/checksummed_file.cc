@@ -94,7 +94,6 @@ constexpr FileKind kKinds[] = {
     file_kinds::kReplayJournal,
     file_kinds::kDiscriminatorCheckpoint,
     file_kinds::kPolicySnapshot,
-    file_kinds::kOnPolicyCheckpoint,
 };
 
 // The 8-byte magics that began each file before the container, with the kind they became.
@@ -109,7 +108,7 @@ constexpr Legacy kLegacy[] = {
     {"APRJRNL1", &file_kinds::kReplayJournal},
     {"APDISCK1", &file_kinds::kDiscriminatorCheckpoint},
     {"APPOLICY", &file_kinds::kPolicySnapshot},
-    {"APPOFDC1", &file_kinds::kOnPolicyCheckpoint},
+    {"APPOFDC1", &file_kinds::kLearnerCheckpoint},
 };
 
 std::string Printable(std::string_view bytes) {
@@ -340,9 +339,14 @@ ParsedFrame CheckedFrame(std::string_view bytes, const FileKind& kind, const std
   if (f.state == ParsedFrame::State::kNotContainer) throw corrupt(f.problem);
   if (!f.tag.empty() && f.tag != kind.tag) {
     const FileKind* other = FindFileKind(f.tag);
+    // The on-policy learner once wrote its checkpoints as a kind of their own.
+    const bool retired = f.tag == "APPOFDC1";
     throw corrupt("wrong kind: the header says '" + Printable(f.tag) + "'" +
-                  (other ? " (" + std::string(other->name) + ")" : std::string()) + ", expected '" +
-                  std::string(kind.tag) + "'");
+                  (other ? " (" + std::string(other->name) + ")" : std::string()) +
+                  (retired ? " (an on-policy learner checkpoint of an older build: resume with "
+                             "that build, or start afresh)"
+                           : std::string()) +
+                  ", expected '" + std::string(kind.tag) + "'");
   }
   if (!f.tag.empty() && f.version != kind.version) {
     throw corrupt(
@@ -456,19 +460,6 @@ std::vector<float> SectionReader::GetFloats(std::string_view name) const {
 
 const std::string& SectionReader::GetBytes(std::string_view name) const {
   return Find(name, SectionType::kBytes);
-}
-
-void WriteChecksummedFile(const std::string& path, std::string_view magic, uint32_t version,
-                          std::string_view payload) {
-  SectionWriter w;
-  w.PutBytes("payload", payload);
-  w.WriteTo(path, FileKind{magic, version, "checkpoint"});
-}
-
-std::string ReadChecksummedFile(const std::string& path, std::string_view magic, uint32_t version) {
-  const FileKind* known = FindFileKind(magic);
-  const FileKind kind{magic, version, known ? known->name : "checkpoint"};
-  return SectionReader::ReadFile(path, kind).GetBytes("payload");
 }
 
 void PayloadWriter::PutBytes(std::string_view bytes) {

@@ -44,7 +44,6 @@ inline constexpr FileKind kReplayDemos{"RPLDEMOS", 3, "replay demo rows"};
 inline constexpr FileKind kReplayJournal{"RPLJRNAL", 3, "replay journal log", true};
 inline constexpr FileKind kDiscriminatorCheckpoint{"DISCRCKP", 2, "discriminator checkpoint"};
 inline constexpr FileKind kPolicySnapshot{"POLICYSN", 2, "policy snapshot"};
-inline constexpr FileKind kOnPolicyCheckpoint{"APPOFDC1", 1, "on-policy learner checkpoint"};
 }  // namespace file_kinds
 
 // Every kind of this build; nullptr for an unknown tag.
@@ -158,13 +157,6 @@ class SectionReader {
 
 // A whole file as bytes; Error(kIo) naming it when it cannot be read.
 std::string ReadWholeFile(const std::string& path);
-
-// One opaque payload as the whole file of `kind` (a single bytes section named "payload"), for
-// formats that encode themselves with PayloadWriter. magic is the kind's tag (8 characters).
-void WriteChecksummedFile(const std::string& path, std::string_view magic, uint32_t version,
-                          std::string_view payload);
-// The payload written by WriteChecksummedFile; errors as SectionReader::ReadFile.
-std::string ReadChecksummedFile(const std::string& path, std::string_view magic, uint32_t version);
 
 // Appends/reads little-endian scalars and length-prefixed blobs to/from a payload.
 class PayloadWriter {

@@ -329,26 +329,22 @@ UpdateReport OnPolicyAgent::BcUpdate(int updates) {
   return report;
 }
 
-std::string OnPolicyAgent::SaveState() const {
-  PayloadWriter w;
-  w.Put<uint64_t>(updates_);
-  nets::PutWeights(w, policy_.parameters());
-  nets::PutWeights(w, value_.parameters());
-  nets::PutOptimiserState(w, policy_adam_.SaveState());
-  nets::PutOptimiserState(w, value_adam_.SaveState());
-  nets::PutNormaliserState(w, normaliser_.state());
-  return w.str();
+void OnPolicyAgent::Save(CheckpointWriter& w) const {
+  w.PutU64("agent.updates", updates_);
+  w.PutWeights("agent.policy", policy_.parameters());
+  w.PutWeights("agent.value", value_.parameters());
+  w.PutOptimiser("agent.policy_opt", policy_adam_.SaveState());
+  w.PutOptimiser("agent.value_opt", value_adam_.SaveState());
+  w.PutNormaliser("agent.normaliser", normaliser_.state());
 }
 
-void OnPolicyAgent::LoadState(std::string_view payload, const std::string& source) {
-  PayloadReader r(payload, source);
-  const uint64_t updates = r.Get<uint64_t>();
-  const nets::FlatWeights pw = nets::GetWeights(r), vw = nets::GetWeights(r);
-  const nets::OptimiserState po = nets::GetOptimiserState(r), vo = nets::GetOptimiserState(r);
-  const nets::NormaliserState ns = nets::GetNormaliserState(r);
-  if (!r.done()) throw Error(ErrorCode::kCorrupt, source + ": trailing bytes in the learner state");
-  nets::ImportWeights(pw, policy_.parameters());
-  nets::ImportWeights(vw, value_.parameters());
+void OnPolicyAgent::Load(const CheckpointReader& r) {
+  const uint64_t updates = r.GetU64("agent.updates");
+  const nets::OptimiserState po = r.GetOptimiser("agent.policy_opt");
+  const nets::OptimiserState vo = r.GetOptimiser("agent.value_opt");
+  const nets::NormaliserState ns = r.GetNormaliser("agent.normaliser");
+  r.GetWeights("agent.policy", policy_.parameters());
+  r.GetWeights("agent.value", value_.parameters());
   policy_adam_.LoadState(po);
   value_adam_.LoadState(vo);
   if (ns.count > 0) normaliser_.SetState(ns);

@@ -25,6 +25,7 @@
 #include "core/nets/normaliser.h"
 #include "core/nets/optimiser.h"
 #include "core/policy/policy_config.h"
+#include "learner/checkpoint_file.h"
 #include "learner/pofd/rollout.h"
 #include "learner/pofd/settings.h"
 
@@ -68,10 +69,11 @@ class OnPolicyAgent {
   const policy::PolicyConfig& policy_config() const { return policy_config_; }
   uint64_t updates() const { return updates_; }
 
-  // Networks, optimisers, normaliser and counters as a byte payload (checkpoints).
-  std::string SaveState() const;
-  // Throws Error(kCorrupt) for a damaged payload, Error(kLayoutMismatch) for other networks.
-  void LoadState(std::string_view payload, const std::string& source);
+  // Networks, optimisers, normaliser and update count as learner checkpoint records named
+  // "agent.*" (learner/checkpoint_file.h). Load throws Error(kCorrupt) for a missing or mistyped
+  // record, Error(kLayoutMismatch) for a checkpoint of other networks.
+  void Save(CheckpointWriter& w) const;
+  void Load(const CheckpointReader& r);
 
   // The values of the batch: V(obs) and V(bootstrap obs), with the current normaliser.
   void Values(const RolloutBatch& batch, std::vector<float>& values,

@@ -26,8 +26,6 @@ namespace apprentice::learner::pofd {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr char kMagic[] = "APPOFDC1";
-constexpr uint32_t kFormat = 1;
 
 class RolloutStep final : public LearnerAlgorithm {
  public:
@@ -251,30 +249,28 @@ class RolloutStep final : public LearnerAlgorithm {
   void SaveCheckpoint(const ShellState& state) override {
     if (settings_.checkpoint_path.empty()) return;
     try {
-      PayloadWriter w;
-      w.Put<uint64_t>(state.policy_version);
-      w.Put<uint64_t>(counters_.env_steps);
-      w.Put<uint64_t>(counters_.iterations);
-      w.PutBytes(agent_.SaveState());
-      const auto dir = std::filesystem::path(settings_.checkpoint_path).parent_path();
-      std::error_code ec;
-      if (!dir.empty()) std::filesystem::create_directories(dir, ec);
-      WriteChecksummedFile(settings_.checkpoint_path, kMagic, kFormat, w.str());
+      CheckpointWriter w;
+      w.PutString("learner.algorithm", settings_.algorithm);
+      w.PutU64("learner.policy_version", state.policy_version);
+      w.PutU64("learner.env_steps", counters_.env_steps);
+      w.PutU64("learner.iterations", counters_.iterations);
+      agent_.Save(w);
+      w.WriteTo(settings_.checkpoint_path);
     } catch (const Error& e) {
       spdlog::error("learner checkpoint failed: {}", e.what());
     }
   }
 
   uint64_t LoadCheckpoint(const std::string& path) override {
-    const std::string payload = ReadChecksummedFile(path, kMagic, kFormat);
-    PayloadReader r(payload, path);
-    const uint64_t policy_version = r.Get<uint64_t>();
-    counters_.env_steps = r.Get<uint64_t>();
-    counters_.iterations = r.Get<uint64_t>();
-    const std::string state = r.GetBytes();
-    if (!r.done())
-      throw Error(ErrorCode::kCorrupt, path + ": trailing bytes after the learner state");
-    agent_.LoadState(state, path);
+    const CheckpointReader r = CheckpointReader::ReadFrom(path);
+    const std::string algorithm = r.GetString("learner.algorithm");
+    if (algorithm != settings_.algorithm)
+      throw Error(ErrorCode::kLayoutMismatch, path + ": checkpoint of algorithm '" + algorithm +
+                                                  "', config says '" + settings_.algorithm + "'");
+    const uint64_t policy_version = r.GetU64("learner.policy_version");
+    counters_.env_steps = r.GetU64("learner.env_steps");
+    counters_.iterations = r.GetU64("learner.iterations");
+    agent_.Load(r);
     spdlog::info("resumed {} at policy v{}, {} iterations, {} env steps from {}",
                  settings_.algorithm, policy_version, counters_.iterations, counters_.env_steps,
                  path);

@@ -137,8 +137,11 @@ TEST(CheckpointContainerTest, OpaquePayloadsRoundTrip) {
   w.Put<uint64_t>(42);
   w.PutBytes("layout text");
   w.PutVector(std::vector<float>{1, 2, 3});
-  WriteChecksummedFile(path, "TESTKIND", 3, w.str());
-  const std::string payload = ReadChecksummedFile(path, "TESTKIND", 3);
+  constexpr FileKind kTest{"TESTKIND", 3, "test file"};
+  SectionWriter sections;
+  sections.PutBytes("payload", w.str());
+  sections.WriteTo(path, kTest);
+  const std::string payload = SectionReader::ReadFile(path, kTest).GetBytes("payload");
   PayloadReader r(payload, path);
   EXPECT_EQ(r.Get<uint64_t>(), 42u);
   EXPECT_EQ(r.GetBytes(), "layout text");
@@ -147,7 +150,8 @@ TEST(CheckpointContainerTest, OpaquePayloadsRoundTrip) {
   EXPECT_EQ(v, (std::vector<float>{1, 2, 3}));
   EXPECT_TRUE(r.done());
   EXPECT_THROW(r.Get<uint32_t>(), Error);  // past the end: corrupt, not undefined behaviour
-  EXPECT_THROW(ReadChecksummedFile(path, "TESTKIND", 4), Error);  // other format version
+  EXPECT_THROW(SectionReader::ReadFile(path, FileKind{"TESTKIND", 4, "test file"}),
+               Error);  // other format version
 }
 
 // Found by tests/fuzz/fuzz_replay_checkpoint.cc: a damaged manifest's valid length of 2^42 bytes

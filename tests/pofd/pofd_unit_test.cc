@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <vector>
 
+#include "core/common/checksummed_file.h"
 #include "core/common/error.h"
 #include "core/envs/registry.h"
 #include "core/nets/losses.h"
@@ -301,13 +304,26 @@ TEST(Agent, StateRoundTrips) {
   RolloutBatch batch = RandomBatch(a, 256, 1);
   a.Update(batch);
   a.ObserveBatch(batch);
-  b.LoadState(a.SaveState(), "mem");
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("pofd-agent-" + std::to_string(getpid()) + ".ckpt"))
+                               .string();
+  CheckpointWriter w;
+  a.Save(w);
+  w.WriteTo(path);
+  b.Load(CheckpointReader::ReadFrom(path));
   EXPECT_EQ(a.policy().parameters().values(), b.policy().parameters().values());
+  EXPECT_EQ(a.value().parameters().values(), b.value().parameters().values());
   EXPECT_EQ(a.updates(), b.updates());
   EXPECT_DOUBLE_EQ(a.normaliser().count(), b.normaliser().count());
-  std::string broken = a.SaveState();
-  broken.resize(broken.size() / 2);
-  EXPECT_THROW(b.LoadState(broken, "mem"), Error);
+  // A damaged file is refused by the container; a checkpoint without the agent's records (an
+  // empty one) is refused by the agent.
+  std::string bytes = ReadWholeFile(path);
+  bytes[bytes.size() / 2] ^= 0x5a;
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_THROW(CheckpointReader::ReadFrom(path), Error);
+  CheckpointWriter{}.WriteTo(path);
+  EXPECT_THROW(b.Load(CheckpointReader::ReadFrom(path)), Error);
+  std::filesystem::remove(path);
 }
 
 }  // namespace
