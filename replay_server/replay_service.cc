@@ -147,6 +147,8 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
                     {"seconds between checkpoints (<= 0: signal, command, exit only)"});
   c.chunk_backlog = r.Get<int>("chunk_backlog", c.chunk_backlog,
                                {"chunks the DDS reader holds while the rate limiter waits", 1});
+  c.serve_threads = r.Get<int>("serve_threads", c.serve_threads,
+                               {"threads drawing sample batches in parallel", 1, 64});
   const uint64_t run_seed = config.Get<uint64_t>("run.seed", 1);
   for (const char* name : {"prioritized", "uniform"}) {
     const std::string key = std::string("tables.") + name;
@@ -179,6 +181,9 @@ ReplayService::ReplayService(dds::Node& node, ReplayServiceConfig config)
   }
   if (tables_.empty()) {
     throw Error(ErrorCode::kConfig, "replay: no table enabled (replay.tables.*.enabled)");
+  }
+  if (config_.serve_threads < 1 || config_.max_queued_requests < 1) {
+    throw Error(ErrorCode::kConfig, "replay: serve_threads and max_queued_requests must be >= 1");
   }
 }
 
@@ -214,9 +219,12 @@ void ReplayService::Start() {
       tally_->Set(i, restored);
     }
   }
+  reply_writer_ = std::make_unique<dds::Writer<dds::SampleReply>>(node_);
+  requests_done_ = false;
   running_ = true;
   threads_.emplace_back([this] { ChunkLoop(); });
   threads_.emplace_back([this] { RequestLoop(); });
+  for (int i = 0; i < config_.serve_threads; ++i) threads_.emplace_back([this] { ServeLoop(); });
   threads_.emplace_back([this] { PriorityLoop(); });
   threads_.emplace_back([this] { StatsLoop(); });
 }
@@ -224,6 +232,7 @@ void ReplayService::Start() {
 void ReplayService::Stop() {
   for (auto& t : tables_) t->Close();
   running_ = false;
+  queue_cv_.notify_all();
   for (auto& t : threads_) {
     if (t.joinable()) t.join();
   }
@@ -329,12 +338,10 @@ void ReplayService::HandleChunk(const dds::TrajectoryChunk& s) {
 
 void ReplayService::RequestLoop() {
   dds::Reader<dds::SampleRequest> reader(node_);
-  dds::Writer<dds::SampleReply> writer(node_);
   dds::ValidationLimits limits = Limits(config_);
   dds::RejectCounters* counters = &dds_rejects_;
   dds::Validator<dds::SampleRequest> validator(node_.run_id(), limits, counters);
-  SampleBatch batch;
-  std::vector<dds::SampleRequest> pending;
+  std::vector<QueuedRequest> taken;
   dds::WriterPin pin(config_.learner_id);
   uint64_t foreign = 0, logged = 0;
   auto next_log = std::chrono::steady_clock::now();
@@ -347,8 +354,7 @@ void ReplayService::RequestLoop() {
       next_log = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     }
     if (!reader.Wait(milliseconds(100))) continue;
-    pending.clear();
-    std::vector<std::string> bad;  // requests with our run id but malformed content
+    taken.clear();
     reader.TakeWithInfo([&](const dds::SampleRequest& s, const dds_sample_info_t& info) {
       // Not the learner (or a second writer claiming its id): neither served nor answered.
       if (auto r = pin.Check(s.header, info.publication_handle,
@@ -359,61 +365,94 @@ void ReplayService::RequestLoop() {
       }
       if (validator.Accept(s)) {
         pin.Adopt(s.header, info.publication_handle);
-        pending.push_back(s);  // plain struct with bounded strings: safe to copy
+        taken.push_back({s, ""});  // plain struct with bounded strings: safe to copy
       } else if (dds::GetString(s.header.run_id) == node_.run_id() && validator.last_rejection() &&
                  validator.last_rejection()->reason != dds::RejectReason::kDuplicate &&
                  validator.last_rejection()->reason != dds::RejectReason::kOutOfOrder &&
                  validator.last_rejection()->reason != dds::RejectReason::kStaleSender) {
-        dds::SampleRequest copy = s;
-        pending.push_back(copy);
-        pending.back().batch_size = 0;  // marks "bad request" below
-        bad.push_back(validator.last_rejection()->detail);
+        taken.push_back({s, validator.last_rejection()->detail});
+        taken.back().request.batch_size = 0;  // marks "bad request" for Serve()
       }
     });
-    size_t bad_index = 0;
-    for (const dds::SampleRequest& req : pending) {
-      dds::SampleReply reply{};
-      reply.request_id = req.request_id;
-      dds::SetString(reply.requester_id, dds::GetString(req.header.sender_id));
-      const std::string table_name(dds::GetString(req.table));
-      dds::SetString(reply.table, table_name);
-      reply.obs_dim = config_.obs_dim;
-      reply.act_dim = config_.act_dim;
-      std::string message;
-      Status status = Status::kBadRequest;
-      SampleSpec spec;
-      spec.batch_size = req.batch_size;
-      spec.sequence_length = req.sequence_length;
-      spec.min_demo_fraction = req.min_demo_fraction;
-      spec.timeout = std::min(milliseconds(req.timeout_ms), config_.max_request_wait);
-      if (req.batch_size == 0) {
-        message = bad_index < bad.size() ? bad[bad_index++] : "malformed request";
-      } else if (Table* t = table(table_name)) {
-        status = t->Sample(spec, &batch, &message);
-      } else {
-        message = "no table '" + table_name + "'";
+    for (QueuedRequest& q : taken) {
+      std::unique_lock lock(queue_mu_);
+      // A full queue holds the rest back here (they wait in the DDS reader); after Stop() they
+      // are still queued, and answered SHUTTING_DOWN.
+      while (running_ && queue_.size() >= config_.max_queued_requests) {
+        queue_cv_.wait_for(lock, milliseconds(100));
       }
-      reply.status = WireStatus(status);
-      dds::SetString(reply.message, message);
-      if (status == Status::kOk) {
-        reply.batch_size = batch.batch_size;
-        reply.sequence_length = batch.sequence_length;
-        dds::Borrow(reply.keys, batch.keys);
-        dds::Borrow(reply.probabilities, batch.probabilities);
-        dds::Borrow(reply.importance_weights, batch.importance_weights);
-        dds::Borrow(reply.is_demo, batch.is_demo);
-        dds::Borrow(reply.lengths, batch.lengths);
-        dds::Borrow(reply.policy_versions, batch.policy_versions);
-        dds::Borrow(reply.observations, batch.observations);
-        dds::Borrow(reply.actions, batch.actions);
-        dds::Borrow(reply.rewards, batch.rewards);
-        dds::Borrow(reply.dense_rewards, batch.dense_rewards);
-        dds::Borrow(reply.behaviour_log_probs, batch.behaviour_log_probs);
-        dds::Borrow(reply.step_flags, batch.step_flags);
-      }
-      if (writer.Write(reply) == dds::WriteResult::kOk) ++replies_sent_;
+      queue_.push_back(std::move(q));
+      lock.unlock();
+      queue_cv_.notify_one();
     }
   }
+  {
+    std::lock_guard lock(queue_mu_);
+    requests_done_ = true;
+  }
+  queue_cv_.notify_all();
+}
+
+void ReplayService::ServeLoop() {
+  SampleBatch batch;  // this thread's: replies borrow from it until written
+  while (true) {
+    std::unique_lock lock(queue_mu_);
+    if (!queue_cv_.wait_for(lock, milliseconds(100),
+                            [&] { return !queue_.empty() || requests_done_; })) {
+      continue;
+    }
+    if (queue_.empty()) return;  // requests_done_ and drained
+    const QueuedRequest q = std::move(queue_.front());
+    queue_.pop_front();
+    lock.unlock();
+    queue_cv_.notify_all();  // a slot freed for the request thread
+    Serve(q.request, q.bad_message, &batch);
+  }
+}
+
+void ReplayService::Serve(const dds::SampleRequest& req, const std::string& bad_message,
+                          SampleBatch* batch) {
+  dds::SampleReply reply{};
+  reply.request_id = req.request_id;
+  dds::SetString(reply.requester_id, dds::GetString(req.header.sender_id));
+  const std::string table_name(dds::GetString(req.table));
+  dds::SetString(reply.table, table_name);
+  reply.obs_dim = config_.obs_dim;
+  reply.act_dim = config_.act_dim;
+  std::string message;
+  Status status = Status::kBadRequest;
+  SampleSpec spec;
+  spec.batch_size = req.batch_size;
+  spec.sequence_length = req.sequence_length;
+  spec.min_demo_fraction = req.min_demo_fraction;
+  spec.timeout = std::min(milliseconds(req.timeout_ms), config_.max_request_wait);
+  if (req.batch_size == 0) {
+    message = bad_message.empty() ? "malformed request" : bad_message;
+  } else if (Table* t = table(table_name)) {
+    status = t->Sample(spec, batch, &message);
+  } else {
+    message = "no table '" + table_name + "'";
+  }
+  reply.status = WireStatus(status);
+  dds::SetString(reply.message, message);
+  if (status == Status::kOk) {
+    reply.batch_size = batch->batch_size;
+    reply.sequence_length = batch->sequence_length;
+    dds::Borrow(reply.keys, batch->keys);
+    dds::Borrow(reply.probabilities, batch->probabilities);
+    dds::Borrow(reply.importance_weights, batch->importance_weights);
+    dds::Borrow(reply.is_demo, batch->is_demo);
+    dds::Borrow(reply.lengths, batch->lengths);
+    dds::Borrow(reply.policy_versions, batch->policy_versions);
+    dds::Borrow(reply.observations, batch->observations);
+    dds::Borrow(reply.actions, batch->actions);
+    dds::Borrow(reply.rewards, batch->rewards);
+    dds::Borrow(reply.dense_rewards, batch->dense_rewards);
+    dds::Borrow(reply.behaviour_log_probs, batch->behaviour_log_probs);
+    dds::Borrow(reply.step_flags, batch->step_flags);
+  }
+  std::lock_guard lock(writer_mu_);
+  if (reply_writer_->Write(reply) == dds::WriteResult::kOk) ++replies_sent_;
 }
 
 void ReplayService::PriorityLoop() {

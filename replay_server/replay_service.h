@@ -3,11 +3,16 @@
 // calls happens here, once.
 //
 // Threads (started by Start(), joined by Stop()): one per input topic — chunks, sample
-// requests, priority updates — and one for stats (about 1 Hz). Every received sample is
+// requests, priority updates —, serve_threads that answer sample requests, and one for stats
+// (about 1 Hz). Every received sample is
 // validated (core/dds/validation.h: run id, sequence, content) and rejects are counted per
 // reason; tables validate chunk content again against their own dims. Every sample request gets
-// a reply: OK, NOT_READY (timeout), BAD_REQUEST or SHUTTING_DOWN — never silence. Requests are
-// served one at a time, each waiting at most min(timeout_ms, max_request_wait).
+// a reply: OK, NOT_READY (timeout), BAD_REQUEST or SHUTTING_DOWN — never silence. The request
+// thread validates and queues requests; the serving threads draw the batches in parallel (tables
+// sample under a shared lock, table.h) and write the replies through one writer (the learner
+// pins the replay's writer), so a request never waits behind another one's rate-limiter wait
+// (at most min(timeout_ms, max_request_wait)) or its copy. Replies may leave out of request
+// order; requesters match them by request_id.
 //
 // Thread-safety: Start/Stop/Checkpoint from one controlling thread; Checkpoint() may run while
 // the service threads work (tables lock only for their copy).
@@ -15,7 +20,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,6 +32,7 @@
 #include "core/common/persistent_counters.h"
 #include "core/dds/node.h"
 #include "core/dds/validation.h"
+#include "core/dds/writer.h"
 #include "replay_server/checkpoint.h"
 #include "replay_server/table.h"
 
@@ -48,6 +57,10 @@ struct ReplayServiceConfig {
   // so that backpressure reaches the actors at once and the updates-per-env-step ratio holds
   // (with DDS's default 512 an actor ran ~700 chunks ahead of the learner).
   int chunk_backlog = 32;
+  // Threads drawing sample batches in parallel (≥ 1), and the requests queued for them before
+  // the request thread stops taking more (the rest wait in the DDS reader).
+  int serve_threads = 2;
+  size_t max_queued_requests = 64;
 };
 
 // Reads the `replay` section (see replay_server/README.md for the keys). Error(kConfig).
@@ -80,6 +93,9 @@ class ReplayService {
   void ChunkLoop();
   void HandleChunk(const dds::TrajectoryChunk& chunk);  // into every table
   void RequestLoop();
+  void ServeLoop();
+  // One reply for req, drawn into *batch (the calling thread's) and written under writer_mu_.
+  void Serve(const dds::SampleRequest& req, const std::string& bad_message, SampleBatch* batch);
   void PriorityLoop();
   void StatsLoop();
 
@@ -94,6 +110,18 @@ class ReplayService {
   std::atomic<bool> running_{false};
   std::atomic<uint64_t> replies_sent_{0};
   std::vector<std::thread> threads_;
+  // Requests the request thread accepted, for the serving threads. A request with batch_size 0
+  // is a malformed one (bad_message says why), answered BAD_REQUEST.
+  struct QueuedRequest {
+    dds::SampleRequest request;
+    std::string bad_message;
+  };
+  std::mutex queue_mu_;
+  std::condition_variable queue_cv_;  // a request was queued, a slot freed, or Stop()
+  std::deque<QueuedRequest> queue_;
+  bool requests_done_ = false;  // the request thread has ended: serving threads drain and end
+  std::mutex writer_mu_;        // one reply writer (dds::Writer is single-threaded)
+  std::unique_ptr<dds::Writer<dds::SampleReply>> reply_writer_;
 };
 
 }  // namespace apprentice::replay

@@ -138,6 +138,7 @@ InsertResult Table::Insert(const ChunkView& chunk, std::chrono::milliseconds tim
   }
   if (closed_) return reject(RejectReason::kClosed, "table closed");
 
+  std::unique_lock data(data_mu_);  // waits for the copies already running; mu_ keeps new ones out
   const AppendResult appended = storage_->Append(chunk);
   for (size_t i = 0; i < appended.count; ++i) {
     // Slots of evicted keys are exactly the ones the new keys take: Insert overwrites them.
@@ -153,6 +154,7 @@ InsertResult Table::Insert(const ChunkView& chunk, std::chrono::milliseconds tim
     link_owners_.push_back(appended.linked_owner);
     link_successors_.push_back(appended.first_key);
   }
+  data.unlock();
   lock.unlock();
   cv_.notify_all();
   result.first_key = appended.first_key;
@@ -200,6 +202,16 @@ Status Table::Sample(const SampleSpec& spec, SampleBatch* out, std::string* mess
     }
   }
   if (closed_) return fail(Status::kClosed, "table closed");
+  // Bookkeeping of the admitted batch, then the copy under the shared lock only.
+  const double beta = beta_(stats_.batches);
+  if (!demo_only) limiter_.Sampled(b);
+  stats_.total_samples += b;
+  ++stats_.batches;
+  std::mt19937_64 rng(rng_());
+  std::shared_lock data(data_mu_);  // immediate: writers hold mu_ while they hold data_mu_
+  lock.unlock();
+  cv_.notify_all();
+  if (sample_hook_) sample_hook_();
 
   const size_t demo_slots = storage_->demo_count();
   const size_t all_slots = storage_->num_slots();
@@ -220,7 +232,6 @@ Status Table::Sample(const SampleSpec& spec, SampleBatch* out, std::string* mess
     const double m = selector_->MinWeight(demo_slots, all_slots);
     p_min = std::min(p_min, share_all * m / mass_all);
   }
-  const double beta = beta_(stats_.batches);
   const uint32_t n = seq_len - 1;
   const uint32_t od = options_.obs_dim, ad = options_.act_dim;
   out->Resize(b, seq_len, od, ad, options_.store_log_probs);
@@ -228,8 +239,8 @@ Status Table::Sample(const SampleSpec& spec, SampleBatch* out, std::string* mess
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   for (uint32_t i = 0; i < b; ++i) {
     const bool from_demos = i < demo_draws;
-    const size_t slot = from_demos ? selector_->Sample(0, demo_slots, uniform(rng_))
-                                   : selector_->Sample(0, all_slots, uniform(rng_));
+    const size_t slot = from_demos ? selector_->Sample(0, demo_slots, uniform(rng))
+                                   : selector_->Sample(0, all_slots, uniform(rng));
     const uint64_t key = storage_->KeyOfSlot(slot);
     const double w = selector_->Weight(slot);
     const bool demo = storage_->IsDemoKey(key);
@@ -250,11 +261,6 @@ Status Table::Sample(const SampleSpec& spec, SampleBatch* out, std::string* mess
     seq.flags = out->step_flags.data() + size_t{i} * n;
     out->lengths[i] = static_cast<uint32_t>(storage_->ReadSequence(key, n, seq));
   }
-  if (!demo_only) limiter_.Sampled(b);
-  stats_.total_samples += b;
-  ++stats_.batches;
-  lock.unlock();
-  cv_.notify_all();
   return Status::kOk;
 }
 
@@ -262,6 +268,7 @@ UpdateResult Table::UpdatePriorities(std::span<const uint64_t> keys,
                                      std::span<const float> priorities) {
   UpdateResult r;
   std::lock_guard lock(mu_);
+  std::lock_guard data(data_mu_);  // keys are checked against the rows under the same lock
   const size_t k = std::min(keys.size(), priorities.size());
   r.invalid += std::max(keys.size(), priorities.size()) - k;  // unmatched tail
   for (size_t i = 0; i < k; ++i) {
@@ -321,7 +328,16 @@ TableStats Table::Stats() const {
 
 TableState Table::Checkpoint() const {
   TableState state;
-  std::lock_guard lock(mu_);
+  std::unique_lock lock(mu_);
+  // Counters first, under mu_ (the rows cannot change while it is held), then the rows under the
+  // shared lock alone, so that samples go on during the copy.
+  state.max_priority = max_priority_;
+  state.limiter_inserts = limiter_.inserts();
+  state.limiter_samples = limiter_.samples();
+  state.limiter_deletes = limiter_.deletes();
+  state.stats = StatsLocked();
+  std::shared_lock data(data_mu_);
+  lock.unlock();
   state.options = options_;
   state.storage = storage_->Snapshot();
   state.weights.reserve(storage_->size());
@@ -331,23 +347,37 @@ TableState Table::Checkpoint() const {
   for (uint64_t k = storage_->oldest_key(); k < storage_->next_key(); ++k) {
     state.weights.push_back(static_cast<float>(selector_->Weight(storage_->SlotOf(k))));
   }
-  state.max_priority = max_priority_;
-  state.limiter_inserts = limiter_.inserts();
-  state.limiter_samples = limiter_.samples();
-  state.limiter_deletes = limiter_.deletes();
-  state.stats = StatsLocked();
   return state;
 }
 
 TableChanges Table::Changes(bool full) {
   TableChanges c;
-  std::lock_guard lock(mu_);
+  std::unique_lock lock(mu_);
   full = full || !tracking_;
   c.full = full;
   const StepStorage& st = *storage_;
   const uint64_t first = full ? st.oldest_key() : std::max(changes_from_, st.oldest_key());
   c.first_key = first;
   c.head.options = options_;
+  c.head.max_priority = max_priority_;
+  c.head.limiter_inserts = limiter_.inserts();
+  c.head.limiter_samples = limiter_.samples();
+  c.head.limiter_deletes = limiter_.deletes();
+  c.head.stats = StatsLocked();
+  // Take this interval's tracking and start the next one (both under mu_, which every change
+  // holds); the rows are then copied under the shared lock alone, in parallel with samples.
+  std::vector<size_t> dirty_slots;
+  dirty_slots.swap(dirty_slots_);
+  std::vector<uint64_t> link_owners, link_successors;
+  link_owners.swap(link_owners_);
+  link_successors.swap(link_successors_);
+  if (!tracking_) dirty_.assign(st.num_slots(), 0);
+  for (size_t slot : dirty_slots) dirty_[slot] = 0;
+  tracking_ = true;
+  changes_from_ = st.next_key();
+  std::shared_lock data(data_mu_);
+  lock.unlock();
+
   c.head.storage = st.SnapshotFrom(first, /*with_demos=*/false);
   c.head.weights.reserve(static_cast<size_t>(st.next_key() - first));
   for (uint64_t k = first; k < st.next_key(); ++k) {
@@ -359,7 +389,7 @@ TableChanges Table::Changes(bool full) {
     c.demo_weights.push_back(static_cast<float>(selector_->Weight(st.SlotOf(k))));
   }
   if (!full) {
-    for (size_t slot : dirty_slots_) {
+    for (size_t slot : dirty_slots) {
       if (slot < st.demo_count()) continue;     // demo weights go out whole
       const uint64_t key = st.KeyOfSlot(slot);  // the slot's key now (it may have been reused)
       if (key < first && st.Contains(key)) {
@@ -367,26 +397,13 @@ TableChanges Table::Changes(bool full) {
         c.updated_weights.push_back(static_cast<float>(selector_->Weight(slot)));
       }
     }
-    for (size_t i = 0; i < link_owners_.size(); ++i) {
-      if (st.Contains(link_owners_[i])) {
-        c.link_owners.push_back(link_owners_[i]);
-        c.link_successors.push_back(link_successors_[i]);
+    for (size_t i = 0; i < link_owners.size(); ++i) {
+      if (st.Contains(link_owners[i])) {
+        c.link_owners.push_back(link_owners[i]);
+        c.link_successors.push_back(link_successors[i]);
       }
     }
   }
-  c.head.max_priority = max_priority_;
-  c.head.limiter_inserts = limiter_.inserts();
-  c.head.limiter_samples = limiter_.samples();
-  c.head.limiter_deletes = limiter_.deletes();
-  c.head.stats = StatsLocked();
-  // Start the next interval.
-  if (!tracking_) dirty_.assign(st.num_slots(), 0);
-  for (size_t slot : dirty_slots_) dirty_[slot] = 0;
-  dirty_slots_.clear();
-  link_owners_.clear();
-  link_successors_.clear();
-  tracking_ = true;
-  changes_from_ = st.next_key();
   return c;
 }
 
@@ -422,6 +439,7 @@ void Table::Restore(const TableState& state) {
   for (uint64_t k = storage->oldest_key(); k < storage->next_key(); ++k) put(k);
 
   std::lock_guard lock(mu_);
+  std::lock_guard data(data_mu_);
   storage_ = std::move(storage);
   selector_ = std::move(selector);
   tracking_ = false;  // the next Changes() is a full one

@@ -8,19 +8,30 @@
 // the min-tree; with a minimum demo fraction f the batch is a mixture (⌈f·B⌉ draws from the
 // demos, the rest from the whole table) and P is the mixture's per-draw probability.
 //
-// Thread-safety: every public method is thread-safe (the table owns a mutex; storage, selector
-// and rate limiter are only touched under it). Insert and Sample may wait, always with a
-// timeout; Close() wakes every waiter with kClosed. Checkpoint() holds the lock only for a
-// copy of the live contents (memcpy speed, ~10 ms per 10^6 Hopper steps); Changes() only for a
-// copy of what changed.
+// Thread-safety: every public method is thread-safe, and samples are served in parallel with
+// each other. Two locks, always taken in this order:
+//   mu_       the control state: rate limiter, stats, β's batch count, the sampling seed stream,
+//             closed_, change tracking; Insert/Sample wait on cv_ under it (always with a
+//             timeout; Close() wakes every waiter with kClosed);
+//   data_mu_  (reader-writer) the rows and the selector: Insert, UpdatePriorities and Restore
+//             change them holding mu_ and data_mu_ exclusively; Sample, Checkpoint and Changes
+//             take data_mu_ shared while still holding mu_, then let mu_ go, so that they copy
+//             rows in parallel with each other and with admissions, stats and rate-limiter
+//             bookkeeping, and never see a half-done insert.
+// So data is changed only under both locks and read under either; a writer waiting for the
+// exclusive lock holds mu_, so no new reader overtakes it (inserts wait for at most the copies
+// already running). Checkpoint() and Changes() hold data_mu_ only for a copy of the live
+// contents (memcpy speed, ~10 ms per 10^6 Hopper steps) or of what changed.
 #pragma once
 
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <random>
+#include <shared_mutex>
 #include <span>
 #include <string>
 
@@ -129,6 +140,10 @@ class Table {
   // Bulk update by key (learner priorities without ε_D). O(k log n).
   UpdateResult UpdatePriorities(std::span<const uint64_t> keys, std::span<const float> priorities);
 
+  // Test hook: called by Sample() while it holds the shared data lock (null: none). Set it before
+  // sampling starts.
+  void SetSampleHookForTesting(std::function<void()> hook) { sample_hook_ = std::move(hook); }
+
   // Wakes and fails every waiter; later calls return kClosed. Idempotent.
   void Close();
 
@@ -152,13 +167,14 @@ class Table {
 
   TableOptions options_;
   BetaSchedule beta_;
-  mutable std::mutex mu_;
+  mutable std::mutex mu_;  // see "Thread-safety" above
   std::condition_variable cv_;
+  mutable std::shared_mutex data_mu_;
   bool closed_ = false;
   std::unique_ptr<StepStorage> storage_;
   std::unique_ptr<Selector> selector_;
   RateLimiter limiter_;
-  std::mt19937_64 rng_;
+  std::mt19937_64 rng_;  // seeds one generator per batch (batches are drawn in parallel)
   double max_priority_;
   TableStats stats_;
   // Change tracking for Changes(), on after its first call.
@@ -167,6 +183,7 @@ class Table {
   std::vector<uint8_t> dirty_;  // per slot: weight changed since the last call
   std::vector<size_t> dirty_slots_;
   std::vector<uint64_t> link_owners_, link_successors_;
+  std::function<void()> sample_hook_;
 };
 
 }  // namespace apprentice::replay

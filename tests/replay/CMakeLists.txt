@@ -4,6 +4,9 @@ foreach(name sum_tree min_tree prioritized_selector uniform_selector beta_schedu
   apprentice_test(replay_${name}_test SOURCES ${name}_test.cc DEPS apprentice_replay
     LABELS unit TIMEOUT 60)
 endforeach()
+# Tables used from several threads at once (parallel samples, inserts, updates, checkpoints).
+apprentice_test(replay_table_concurrency_test SOURCES table_concurrency_test.cc
+  DEPS apprentice_replay LABELS unit TIMEOUT 120)
 apprentice_test(replay_service_test SOURCES replay_service_test.cc DEPS apprentice_replay_service
   LABELS unit TIMEOUT 60)
 

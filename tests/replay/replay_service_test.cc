@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <optional>
 #include <thread>
@@ -68,7 +69,8 @@ class ReplayServiceTest : public ::testing::Test {
     req.sequence_length = 4;
     req.timeout_ms = timeout_ms;
     w.Write(req);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms) + 10s;
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms) + 10s;
     std::optional<Reply> got;
     while (!got && std::chrono::steady_clock::now() < deadline) {
       if (!r.Wait(200ms)) continue;
@@ -165,6 +167,81 @@ TEST_F(ReplayServiceTest, ActorToLearnerRoundTrip) {
   service.Stop();
   // After Stop a pending request cannot be answered: the service is gone. Checkpoint still works.
   EXPECT_GE(service.replies_sent(), 3u);
+}
+
+// Requests are served in parallel: one that waits for a table that is not ready yet does not
+// hold back another on a ready table, while an actor keeps inserting.
+TEST_F(ReplayServiceTest, AWaitingRequestDoesNotHoldBackAnotherWhileInsertsRun) {
+  ReplayServiceConfig config = Config();
+  TableOptions waiting = config.tables[0];
+  waiting.name = "uniform";
+  waiting.selector = "uniform";
+  waiting.capacity = 1'000'000;
+  waiting.rate_limiter.min_size_to_sample = 1'000'000;  // never ready in this test
+  config.tables.push_back(waiting);
+  ReplayService service(server_node_, config);
+  service.Start();
+  dds::Writer<dds::TrajectoryChunk> actor(actor_node_);
+  dds::Writer<dds::SampleRequest> requests(learner_node_);
+  dds::Reader<dds::SampleReply> replies(learner_node_);
+  ASSERT_TRUE(actor.WaitForReaders(1, 5s));
+  ASSERT_TRUE(requests.WaitForReaders(1, 5s));
+
+  std::atomic<bool> stop{false};
+  std::thread inserts([&] {
+    auto owned = testing::MakeChunk(2, 1, 20, 0);
+    dds::TrajectoryChunk msg{};
+    msg.obs_dim = 2;
+    msg.act_dim = 1;
+    msg.num_steps = owned.num_steps();
+    dds::Borrow(msg.observations, owned.observations);
+    dds::Borrow(msg.actions, owned.actions);
+    dds::Borrow(msg.rewards, owned.rewards);
+    dds::Borrow(msg.dense_rewards, owned.dense_rewards);
+    dds::Borrow(msg.step_flags, owned.flags);
+    dds::Borrow(msg.boundary_steps, owned.boundary_steps);
+    dds::Borrow(msg.boundary_next_observations, owned.boundary_next_observations);
+    for (uint64_t episode = 1; !stop; ++episode) {
+      msg.episode_id = episode;
+      actor.Write(msg);
+    }
+  });
+  Table* ready = service.table("prioritized");
+  const auto filled = std::chrono::steady_clock::now() + 20s;
+  while (ready->Stats().size < 10 && std::chrono::steady_clock::now() < filled) {
+    std::this_thread::sleep_for(10ms);
+  }
+  auto send = [&](uint64_t id, const char* table, uint32_t timeout_ms) {
+    dds::SampleRequest req{};
+    req.request_id = id;
+    dds::SetString(req.table, table);
+    req.batch_size = 8;
+    req.sequence_length = 4;
+    req.timeout_ms = timeout_ms;
+    requests.Write(req);
+  };
+  const uint64_t inserted_before = ready->Stats().total_inserts;
+  send(1, "uniform", 5000);  // waits its whole timeout, then NOT_READY
+  send(2, "prioritized", 5000);
+  send(3, "prioritized", 5000);
+  std::vector<std::pair<uint64_t, apprentice_msg_SampleStatus>> order;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (order.size() < 3 && std::chrono::steady_clock::now() < deadline) {
+    if (!replies.Wait(200ms)) continue;
+    replies.Take([&](const dds::SampleReply& r) { order.emplace_back(r.request_id, r.status); });
+  }
+  stop = true;
+  inserts.join();
+  service.Stop();
+  ASSERT_EQ(order.size(), 3u);
+  // Both ready requests were answered before the waiting one timed out.
+  EXPECT_EQ(order[0].second, apprentice_msg_SAMPLE_OK);
+  EXPECT_EQ(order[1].second, apprentice_msg_SAMPLE_OK);
+  EXPECT_NE(order[0].first, 1u);
+  EXPECT_NE(order[1].first, 1u);
+  EXPECT_EQ(order[2].first, 1u);
+  EXPECT_EQ(order[2].second, apprentice_msg_SAMPLE_NOT_READY);
+  EXPECT_GT(ready->Stats().total_inserts, inserted_before);  // inserts went on meanwhile
 }
 
 // The shared config schema (configs/README.md): task.name is enough.
