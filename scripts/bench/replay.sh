@@ -42,7 +42,7 @@ replay:
   tables:
     prioritized: {capacity: $capacity, min_size_to_sample: 1000, max_chunk_steps: $chunk, max_batch_size: 256, max_sequence_length: 11}
 EOF
-"$bin/apprentice-replay-server" --config "$tmp/config.yaml" --id replay-0 --log-level warn >"$tmp/server.log" 2>&1 &
+"$bin/apprentice-replay-server" --config "$tmp/config.yaml" --id replay --log-level warn >"$tmp/server.log" 2>&1 &
 server=$!
 # Ready once it publishes stats.
 "$bin/replay_bench_peer" stats --run "$run" --seconds 2 >/dev/null
@@ -63,13 +63,13 @@ sleep 0.5
 p0=$!
 "$bin/replay_bench_peer" publish --run "$run" --id actor-1 --actor 1 --chunk "$chunk" --seconds "$seconds" >"$tmp/pub1" &
 p1=$!
-"$bin/replay_bench_peer" learn --run "$run" --id learner-0 --seconds "$(awk -v s="$seconds" 'BEGIN {print s - 1}')" \
+"$bin/replay_bench_peer" learn --run "$run" --id learner --seconds "$(awk -v s="$seconds" 'BEGIN {print s - 1}')" \
   --batch 256 --seq 11 --inflight "$inflight" >"$tmp/learn_concurrent" &
 l0=$!
 wait "$p0" "$p1" "$l0" "$watcher"
 rss_full=$(rss_kib "$server")
-# Phase 2: the learner alone (same learner id: the server pins it).
-"$bin/replay_bench_peer" learn --run "$run" --id learner-0 --seconds "$seconds" --batch 256 --seq 11 --inflight "$inflight" >"$tmp/learn_idle"
+# Phase 2: the learner alone. The learner id is dds.learner_id's default: the server serves only it.
+"$bin/replay_bench_peer" learn --run "$run" --id learner --seconds "$seconds" --batch 256 --seq 11 --inflight "$inflight" >"$tmp/learn_idle"
 
 val() { sed -nE "s/.*(^| )$2=([^ ]+).*/\2/p" "$1" | tail -n 1; }
 inserts=$(val "$tmp/stats" inserts_per_s)
