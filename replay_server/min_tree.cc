@@ -35,6 +35,26 @@ void MinTree::Set(size_t slot, float value) {
   }
 }
 
+void MinTree::SetRange(size_t begin, size_t end, float value) {
+  if (begin > end || end > capacity_) {
+    throw Error(ErrorCode::kInvalidArgument, "MinTree: range [" + std::to_string(begin) + ", " +
+                                                 std::to_string(end) + ") out of range " +
+                                                 std::to_string(capacity_));
+  }
+  if (begin == end) return;
+  std::fill(leaves_.begin() + static_cast<std::ptrdiff_t>(begin),
+            leaves_.begin() + static_cast<std::ptrdiff_t>(end), value);
+  size_t lo = base_ + begin / kBlock, hi = base_ + (end - 1) / kBlock;  // inclusive
+  for (size_t node = lo; node <= hi; ++node) nodes_[node] = BlockMin(node - base_);
+  while (lo > 1) {
+    lo /= 2;
+    hi /= 2;
+    for (size_t node = lo; node <= hi; ++node) {
+      nodes_[node] = std::min(nodes_[2 * node], nodes_[2 * node + 1]);
+    }
+  }
+}
+
 float MinTree::RangeMin(size_t begin, size_t end) const {
   end = std::min(end, capacity_);
   if (begin >= end) return kEmpty;

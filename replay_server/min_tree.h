@@ -23,6 +23,8 @@ class MinTree {
   size_t capacity() const { return capacity_; }
   // O(kBlock + log n). kEmpty marks a slot as absent.
   void Set(size_t slot, float value);
+  // Slots [begin, end) all to value, each tree node recomputed once (as Set on each slot).
+  void SetRange(size_t begin, size_t end, float value);
   float Get(size_t slot) const { return leaves_[slot]; }
   float Min() const { return nodes_[1]; }
   // Minimum over slots [begin, end); kEmpty when all are absent. O(kBlock + log n).

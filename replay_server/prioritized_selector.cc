@@ -23,9 +23,9 @@ PrioritizedSelector::PrioritizedSelector(size_t capacity, double alpha)
 
 double PrioritizedSelector::ToWeight(double priority) const {
   if (!std::isfinite(priority) || priority < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "prioritized selector: priority must be finite and >= 0, got " +
-                    std::to_string(priority));
+    throw Error(
+        ErrorCode::kInvalidArgument,
+        "prioritized selector: priority must be finite and >= 0, got " + std::to_string(priority));
   }
   const double w = alpha_ == 0.0 ? 1.0 : std::pow(priority, alpha_);
   // Float leaves: keep within float range too.
@@ -39,6 +39,12 @@ void PrioritizedSelector::Update(size_t slot, double priority) {
   sum_.Set(slot, w);
   // The min-tree holds exactly the value the sum-tree stores (float), so P(i)/P_min is exact.
   min_.Set(slot, static_cast<float>(w));
+}
+
+void PrioritizedSelector::InsertRange(size_t begin, size_t end, double priority) {
+  const double w = ToWeight(priority);
+  sum_.SetRange(begin, end, w);
+  min_.SetRange(begin, end, static_cast<float>(w));
 }
 
 void PrioritizedSelector::Delete(size_t slot) {

@@ -21,6 +21,7 @@ class PrioritizedSelector : public Selector {
   void Update(size_t slot, double priority) override;
   void Delete(size_t slot) override;
   void Clear() override;
+  void InsertRange(size_t begin, size_t end, double priority) override;
   double Weight(size_t slot) const override { return sum_.Get(slot); }
   double Mass(size_t begin, size_t end) const override { return sum_.RangeSum(begin, end); }
   double MinWeight(size_t begin, size_t end) const override;

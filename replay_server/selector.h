@@ -2,7 +2,8 @@
 // (prioritized_selector.h, uniform_selector.h). Items are dense slot numbers [0, capacity) that
 // the table assigns; the selector knows nothing of keys, steps or demonstrations.
 //
-// Thread-safety: selectors are single-threaded. The owning table calls them with its mutex held.
+// Thread-safety: the const methods only read, so several threads may call them at once (the
+// table's samplers do, under its shared lock); the others need exclusive access.
 #pragma once
 
 #include <cstddef>
@@ -18,6 +19,11 @@ class Selector {
   // priority: the raw priority the table computed (learner priority + ε_D for demos); the
   // selector turns it into a selection weight (p^α for the prioritized one). O(log n).
   virtual void Insert(size_t slot, double priority) = 0;
+  // Insert on every slot of [begin, end) with one priority (a chunk's new steps). The default
+  // inserts one by one; the trees override it to update each node once.
+  virtual void InsertRange(size_t begin, size_t end, double priority) {
+    for (size_t slot = begin; slot < end; ++slot) Insert(slot, priority);
+  }
   virtual void Update(size_t slot, double priority) = 0;
   virtual void Delete(size_t slot) = 0;
   virtual void Clear() = 0;

@@ -17,7 +17,8 @@
 // + 4 policy version, plus obs_dim·4 + 16 per chunk for its last step's next observation.
 // Columns are allocated without being touched, so resident memory grows with the fill level.
 //
-// Thread-safety: none. The owning table serialises every call under its mutex.
+// Thread-safety: const methods only read (the table's samplers call them in parallel, under its
+// shared lock); the others need exclusive access.
 #pragma once
 
 #include <cstddef>

@@ -39,6 +39,29 @@ void SumTree::Set(size_t slot, double value) {
   for (node /= 2; node >= 1; node /= 2) nodes_[node] = nodes_[2 * node] + nodes_[2 * node + 1];
 }
 
+void SumTree::SetRange(size_t begin, size_t end, double value) {
+  if (begin > end || end > capacity_) {
+    throw Error(ErrorCode::kInvalidArgument, "SumTree: range [" + std::to_string(begin) + ", " +
+                                                 std::to_string(end) + ") out of range " +
+                                                 std::to_string(capacity_));
+  }
+  if (!(value >= 0.0) || !std::isfinite(value)) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "SumTree: weight must be finite and >= 0, got " + std::to_string(value));
+  }
+  if (begin == end) return;
+  std::fill(leaves_.begin() + static_cast<std::ptrdiff_t>(begin),
+            leaves_.begin() + static_cast<std::ptrdiff_t>(end), static_cast<float>(value));
+  size_t lo = base_ + begin / kBlock, hi = base_ + (end - 1) / kBlock;  // inclusive
+  for (size_t node = lo; node <= hi; ++node) nodes_[node] = BlockSum(node - base_);
+  while (lo > 1) {
+    lo /= 2;
+    hi /= 2;
+    for (size_t node = lo; node <= hi; ++node)
+      nodes_[node] = nodes_[2 * node] + nodes_[2 * node + 1];
+  }
+}
+
 double SumTree::PrefixSum(size_t end) const {
   if (end >= capacity_) return Total();
   const size_t block = end / kBlock;

@@ -27,6 +27,9 @@ class SumTree {
   size_t capacity() const { return capacity_; }
   // O(kBlock + log n). value must be finite and ≥ 0 (checked: Error(kInvalidArgument)).
   void Set(size_t slot, double value);
+  // Slots [begin, end) all to value, each tree node recomputed once: what Set on each slot
+  // gives, bit for bit, at O(end − begin + log n) (an insert sets a chunk's slots at once).
+  void SetRange(size_t begin, size_t end, double value);
   double Get(size_t slot) const { return leaves_[slot]; }
   double Total() const { return nodes_[1]; }
   // Sum of slots [0, end). O(kBlock + log n).
@@ -34,7 +37,8 @@ class SumTree {
   // Sum of slots [begin, end).
   double RangeSum(size_t begin, size_t end) const { return PrefixSum(end) - PrefixSum(begin); }
   // The slot s with PrefixSum(s) ≤ mass < PrefixSum(s + 1), for mass in [0, Total()); mass
-  // outside is clamped. Returns a slot of positive weight (requires Total() > 0). O(kBlock + log n).
+  // outside is clamped. Returns a slot of positive weight (requires Total() > 0). O(kBlock + log
+  // n).
   size_t Find(double mass) const;
   void Clear();
 

@@ -140,9 +140,17 @@ InsertResult Table::Insert(const ChunkView& chunk, std::chrono::milliseconds tim
 
   std::unique_lock data(data_mu_);  // waits for the copies already running; mu_ keeps new ones out
   const AppendResult appended = storage_->Append(chunk);
-  for (size_t i = 0; i < appended.count; ++i) {
-    // Slots of evicted keys are exactly the ones the new keys take: Insert overwrites them.
-    selector_->Insert(storage_->SlotOf(appended.first_key + i), max_priority_);
+  // Slots of evicted keys are exactly the ones the new keys take: Insert overwrites them. The
+  // new keys' slots are contiguous but for one wrap at the ring's end.
+  for (size_t i = 0; i < appended.count;) {
+    const size_t slot = storage_->SlotOf(appended.first_key + i);
+    size_t run = 1;
+    while (i + run < appended.count &&
+           storage_->SlotOf(appended.first_key + i + run) == slot + run) {
+      ++run;
+    }
+    selector_->InsertRange(slot, slot + run, max_priority_);
+    i += run;
   }
   limiter_.Inserted(appended.count);
   limiter_.Deleted(appended.evicted);

@@ -18,6 +18,9 @@ class UniformSelector : public Selector {
   void Update(size_t slot, double priority) override;
   void Delete(size_t slot) override;
   void Clear() override;
+  void InsertRange(size_t begin, size_t end, double /*priority*/) override {
+    tree_.SetRange(begin, end, 1.0);
+  }
   double Weight(size_t slot) const override { return tree_.Get(slot); }
   double Mass(size_t begin, size_t end) const override { return tree_.RangeSum(begin, end); }
   double MinWeight(size_t begin, size_t end) const override;

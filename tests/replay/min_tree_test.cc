@@ -6,8 +6,31 @@
 #include <random>
 #include <vector>
 
+#include "core/common/error.h"
+
 namespace apprentice::replay {
 namespace {
+
+TEST(MinTreeTest, SetRangeEqualsSetOnEachSlot) {
+  const size_t n = 1000;
+  MinTree ranged(n), single(n);
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<float> u(0.1f, 5.0f);
+  for (int round = 0; round < 300; ++round) {
+    const size_t begin = rng() % n;
+    const size_t end = std::min(n, begin + rng() % 70);
+    const float value = round % 5 == 0 ? MinTree::kEmpty : u(rng);
+    ranged.SetRange(begin, end, value);
+    for (size_t s = begin; s < end; ++s) single.Set(s, value);
+  }
+  ASSERT_EQ(ranged.Min(), single.Min());
+  for (int q = 0; q < 2000; ++q) {
+    const size_t a = rng() % (n + 1), b = rng() % (n + 1);
+    ASSERT_EQ(ranged.RangeMin(std::min(a, b), std::max(a, b)),
+              single.RangeMin(std::min(a, b), std::max(a, b)));
+  }
+  EXPECT_THROW(ranged.SetRange(10, 1001, 1.0f), Error);
+}
 
 TEST(MinTreeTest, RangeMinMatchesBruteForce) {
   const size_t n = 777;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -9,6 +10,28 @@
 
 namespace apprentice::replay {
 namespace {
+
+TEST(SumTreeTest, SetRangeEqualsSetOnEachSlotBitForBit) {
+  const size_t n = 1000;
+  SumTree ranged(n), single(n);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 5.0);
+  for (int round = 0; round < 300; ++round) {
+    const size_t begin = rng() % n;
+    const size_t end = std::min(n, begin + rng() % 70);  // empty, within a block, across blocks
+    const double value = round % 5 == 0 ? 0.0 : u(rng);
+    ranged.SetRange(begin, end, value);
+    for (size_t s = begin; s < end; ++s) single.Set(s, value);
+  }
+  for (size_t end = 0; end <= n; ++end) ASSERT_EQ(ranged.PrefixSum(end), single.PrefixSum(end));
+  ASSERT_EQ(ranged.Total(), single.Total());
+  for (double q = 0.0; q < 1.0; q += 0.01) {
+    EXPECT_EQ(ranged.Find(q * ranged.Total()), single.Find(q * single.Total()));
+  }
+  EXPECT_THROW(ranged.SetRange(10, 1001, 1.0), Error);
+  EXPECT_THROW(ranged.SetRange(10, 9, 1.0), Error);
+  EXPECT_THROW(ranged.SetRange(0, 1, -1.0), Error);
+}
 
 TEST(SumTreeTest, PrefixSumsMatchBruteForce) {
   const size_t n = 1000;  // not a multiple of the block size, not a power of two
@@ -40,11 +63,11 @@ TEST(SumTreeTest, FindInvertsPrefixSumAndSkipsZeros) {
   EXPECT_EQ(tree.Find(1.0), 17u);
   EXPECT_EQ(tree.Find(2.999), 17u);
   EXPECT_EQ(tree.Find(3.5), 39u);
-  EXPECT_EQ(tree.Find(4.0), 39u);   // mass == Total: clamped to the last positive slot
+  EXPECT_EQ(tree.Find(4.0), 39u);  // mass == Total: clamped to the last positive slot
   EXPECT_EQ(tree.Find(100.0), 39u);
   EXPECT_EQ(tree.Find(-1.0), 3u);
   tree.Set(39, 0.0);
-  EXPECT_EQ(tree.Find(3.5), 17u);   // never a zero-weight slot
+  EXPECT_EQ(tree.Find(3.5), 17u);  // never a zero-weight slot
 }
 
 TEST(SumTreeTest, RejectsBadInput) {
