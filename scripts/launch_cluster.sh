@@ -21,7 +21,11 @@
 #   --resume DIR           continue runs/<name> from its checkpoints (a missing one is an error)
 #   --allow-fresh ROLE     with --resume: start ROLE (replay, learner, discriminator) fresh when its
 #                          checkpoint is missing (repeatable)
-#   --hosts FILE           also start actors on remote hosts over ssh (deploy/README.md); implies --secure
+#   --hosts FILE           also start actors on remote hosts over ssh (deploy/README.md); implies --secure.
+#                          APPRENTICE_SSH_OPTIONS: options for every ssh and scp it runs (split on
+#                          spaces), e.g. "-F ssh_config" or "-i KEY -o UserKnownHostsFile=FILE";
+#                          REMOTE_CYCLONEDDS_URI: the DDS profile on the actor hosts (default: the
+#                          local CYCLONEDDS_URI)
 #   --secure               DDS Security: make (or reuse) the run's certificates in <run dir>/certs
 #                          (scripts/make_certs.sh) and start every process with its role's identity;
 #                          the default with --hosts
@@ -253,22 +257,32 @@ for ((i = 0; i < num_actors; i++)); do start_actor "$i" $([ -n "$resume" ] && ec
 check_started evaluator 1
 if [ -n "$hosts" ]; then
   # Remote actors need only the run name: they read the config from the run config topic.
+  read -r -a ssh_options <<<"${APPRENTICE_SSH_OPTIONS:-}"
+  # An ssh client outlives a launcher killed with -9 unless told otherwise: it gets SIGTERM
+  # when this script dies, and its remote actor follows (below).
+  remote_ssh=(ssh "${ssh_options[@]}")
+  command -v setpriv >/dev/null && remote_ssh=(setpriv --pdeathsig TERM "${remote_ssh[@]}")
   while read -r host per_core host_cores dir; do
     [[ -z "$host" || "$host" == \#* ]] && continue
+    [[ "$per_core" =~ ^[1-9][0-9]*$ && "$host_cores" =~ ^[1-9][0-9]*$ ]] || {
+      echo "launch_cluster.sh: $hosts: '$host' needs ACTORS_PER_CORE and CORES (positive integers; deploy/hosts.example)" >&2
+      stop_all; exit 2; }
     remote_security=""
     if [ "$secure" = 1 ]; then
       # An actor host gets the actor's identity and the public run material only, never the CA
       # key or another role's key (deploy/README.md).
       remote_certs="${dir:-$ROOT}/runs/$name/certs"
-      ssh "$host" "mkdir -p '$remote_certs' && chmod 700 '$remote_certs'" </dev/null &&
-        scp -q -p "$APPRENTICE_DDS_SECURITY"/{ca.pem,governance.p7s,permissions.p7s,actor.pem,actor.key} "$host:$remote_certs/" </dev/null || {
+      ssh "${ssh_options[@]}" "$host" "mkdir -p '$remote_certs' && chmod 700 '$remote_certs'" </dev/null &&
+        scp "${ssh_options[@]}" -q -p "$APPRENTICE_DDS_SECURITY"/{ca.pem,governance.p7s,permissions.p7s,actor.pem,actor.key} "$host:$remote_certs/" </dev/null || {
         echo "launch_cluster.sh: cannot copy the actor's certificates to $host:$remote_certs" >&2; stop_all; exit 1; }
       remote_security="APPRENTICE_DDS_SECURITY='$remote_certs' APPRENTICE_DDS_IDENTITY=actor "
     fi
     for ((c = 0; c < host_cores; c++)); do
       for ((a = 0; a < per_core; a++)); do
+        # exec: the actor's parent is the ssh session on that host; when the session ends
+        # (this script stopped or died, the connection broke) the actor stops as on SIGTERM.
         start "remote-$host-$c-$a" "actor on $host" "$run_dir/logs/actor-$host-$c-$a.log" \
-          ssh "$host" "cd '${dir:-$ROOT}' && ${remote_security}CYCLONEDDS_URI='${REMOTE_CYCLONEDDS_URI:-$CYCLONEDDS_URI}' exec build/bin/apprentice-actor --run '$name' --cpu $c --id actor-$host-$c-$a"
+          "${remote_ssh[@]}" "$host" "cd '${dir:-$ROOT}' && ${remote_security}APPRENTICE_DIE_WITH_PARENT=\$PPID CYCLONEDDS_URI='${REMOTE_CYCLONEDDS_URI:-$CYCLONEDDS_URI}' exec build/bin/apprentice-actor --run '$name' --cpu $c --id actor-$host-$c-$a"
       done
     done
   done <"$hosts"

@@ -22,6 +22,9 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   iproute2 procps python3
+  # multihost_netns_test: sshds of its own in network namespaces, for launch_cluster.sh --hosts
+  # (on a machine with systemd, Debian also enables its own ssh service: see deploy/README.md)
+  openssh-client openssh-server
   openssl  # scripts/make_certs.sh: DDS Security certificates (--secure, dds_security_test)
   clang-format  # scripts/check_format.sh
   ffmpeg  # ffprobe: video_test checks the H.264 MP4s apprentice-render writes
