@@ -68,6 +68,7 @@ bool WeightsFollower::Poll() {
     pending_hash_ = w.layout_hash;
     pending_env_steps_ = w.env_steps;
     pending_updates_ = w.learner_updates;
+    pending_stamp_ns_ = w.header.stamp_ns;
     const auto values = dds::View(w.parameters), mean = dds::View(w.obs_mean),
                var = dds::View(w.obs_var);
     pending_values_.assign(values.begin(), values.end());
@@ -99,6 +100,8 @@ bool WeightsFollower::Apply() {
     env_steps_ = pending_env_steps_;
     learner_updates_ = pending_updates_;
     ++loads_;
+    last_latency_ms_ = static_cast<double>(dds::NowNs() - pending_stamp_ns_) * 1e-6;
+    spdlog::debug("weights v{} acting {:.3f} ms after publication", version_, last_latency_ms_);
     return true;
   } catch (const Error& e) {
     ++rejected_;

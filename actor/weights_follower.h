@@ -9,6 +9,11 @@
 // writer only as a restarted learner: newer start, the old writer gone; core/dds/writer_pin.h)
 // are taken; a version more than max_version_jump ahead of the one acting is rejected, so one
 // forged sample cannot put a version in place that the learner's own never overtake.
+//
+// Apply() also measures how long after the learner published them the weights start acting
+// (its wall clock in the sample header against this host's: meaningful where the clocks agree,
+// e.g. one machine or NTP) and logs it at debug level, so benchmarks can take percentiles over
+// every publication (scripts/bench/cluster.sh).
 #pragma once
 
 #include <chrono>
@@ -44,6 +49,8 @@ class WeightsFollower {
   uint64_t newest_seen() const { return newest_seen_; }
   uint64_t loads() const { return loads_; }
   uint64_t rejected() const { return rejected_; }
+  // Publication to Apply() of the acting weights, in ms (wall clocks; 0 before any).
+  double last_latency_ms() const { return last_latency_ms_; }
 
  private:
   dds::Reader<dds::PolicyWeights> reader_;
@@ -60,6 +67,8 @@ class WeightsFollower {
   uint64_t incarnation_ = 0, pending_incarnation_ = 0;  // the learner node's start time
   uint64_t version_ = 0, newest_seen_ = 0, loads_ = 0, rejected_ = 0, rejected_logged_ = 0;
   uint64_t env_steps_ = 0, learner_updates_ = 0, pending_env_steps_ = 0, pending_updates_ = 0;
+  int64_t pending_stamp_ns_ = 0;
+  double last_latency_ms_ = 0;
   std::chrono::steady_clock::time_point next_log_{};
 };
 
