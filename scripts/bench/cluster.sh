@@ -112,9 +112,9 @@ measure() {
   local csv=$1; shift
   sleep "$warmup"
   local a b
-  a=$(last_row "$csv" "$@"); cpu_snapshot >"$tmp/cpu0"
+  a=$(last_row "$csv" "$@"); cpu_snapshot >"$tmp/cpu0"; date +%T.%3N >"$tmp/window"
   sleep "$window"
-  b=$(last_row "$csv" "$@"); cpu_snapshot >"$tmp/cpu1"
+  b=$(last_row "$csv" "$@"); cpu_snapshot >"$tmp/cpu1"; date +%T.%3N >>"$tmp/window"
   awk 'FNR == NR { s[$1] -= $2; next } { s[$1] += $2 } END { for (r in s) print r, s[r] }' "$tmp/cpu0" "$tmp/cpu1" >"$tmp/cpu"
   awk -v a="$a" -v b="$b" 'BEGIN { n = split(a, x, " "); split(b, y, " "); line = y[1] - x[1]
     for (i = 2; i <= n; i++) line = line " " y[i] - x[i]; print line }' >"$tmp/delta"
@@ -139,8 +139,11 @@ raw_rate() {  # -> env steps/s of one actor per core, no replay server; CPU us p
   per "$steps" "$dt"
 }
 
+# CLUSTER_BENCH_PHASES: a subset of "collect train weights" (default: all three).
+phases=" ${CLUSTER_BENCH_PHASES:-collect train weights} "
 declare -A ratio cpu_ratio
 for a in 1 2 4 8; do
+  [[ "$phases" == *" collect "* ]] || { ratio[$a]=nan cpu_ratio[$a]=nan; continue; }
   : >"$tmp/raw-cpu"
   before=$(raw_rate)
   name="bench-cluster-a$a-$$" n=$((a * cores))
@@ -158,16 +161,17 @@ for a in 1 2 4 8; do
   stop_pids
   read -r dt inserts <"$tmp/delta"
   inserted=$(per "$inserts" "$dt")
-  after=$(raw_rate)
-  ratio[$a]=$(awk -v i="$inserted" -v b="$before" -v c="$after" 'BEGIN { printf "%.2f", (b + c > 0 ? 2 * i / (b + c) : 0) }')
   actor_us=$(per "$(role_cpu actor)" "$inserts" 1e6) replay_us=$(per "$(role_cpu replay)" "$inserts" 1e6)
+  monitor_pct=$(per "$(role_cpu monitor)" "$dt" 100)
+  ctxsw=$(per "$(role_cpu actor.ctxsw)" "$(awk -v d="$dt" -v n="$n" 'BEGIN { print d * n }')")
+  after=$(raw_rate)  # (it reuses the files of measure)
+  ratio[$a]=$(awk -v i="$inserted" -v b="$before" -v c="$after" 'BEGIN { printf "%.2f", (b + c > 0 ? 2 * i / (b + c) : 0) }')
   raw_us=$(awk '{ s += $1; n++ } END { printf "%.2f", n ? s / n : 0 }' "$tmp/raw-cpu")
   cpu_ratio[$a]=$(awk -v r="$raw_us" -v a="$actor_us" -v p="$replay_us" 'BEGIN { printf "%.2f", (a + p > 0 ? r / (a + p) : 0) }')
   echo "collect A=$a ($n actors): replay inserted $inserted steps/s; raw env steps/s of $cores cores $before before," \
     "$after after: ratio ${ratio[$a]}"
   echo "  CPU per inserted step: actors $actor_us us + replay server $replay_us us against $raw_us us per raw step:" \
-    "cpu ratio ${cpu_ratio[$a]}; monitor $(per "$(role_cpu monitor)" "$dt" 100) % of a core; involuntary context" \
-    "switches $(per "$(role_cpu actor.ctxsw)" "$(awk -v d="$dt" -v n="$n" 'BEGIN { print d * n }')") /s per actor" \
+    "cpu ratio ${cpu_ratio[$a]}; monitor $monitor_pct % of a core; involuntary context switches $ctxsw /s per actor" \
     "(load $(cut -d' ' -f1 /proc/loadavg))"
 done
 
@@ -183,63 +187,72 @@ nets_rate() {  # -> DDPG updates/s of nets_bench on core 0; its CPU ms per updat
   awk -v u="$rate" '{ printf "%.3f\n", (u > 0 && $1 > 0 ? 1e3 * ($2 + $3) / $1 / u : 0) }' "$tmp/nets.time" >>"$tmp/nets-cpu"
   echo "$rate"
 }
-: >"$tmp/nets-cpu"
-nets_before=$(nets_rate)
-name="bench-cluster-train-$$" actors=2
-cfg=$(config "$name" uniform 256)
-start monitor "$tmp/$name-monitor.log" "$bin/apprentice-monitor" --run "$name" --plain --period 0.5 --csv "$tmp/$name.csv"
-start replay "$tmp/$name-replay.log" taskset -c "$other-$((cores - 1))" "$bin/apprentice-replay-server" --config "$cfg" --id replay
-sleep 1
-for ((i = 0; i < actors; i++)); do
-  start actor "$tmp/$name-actor-$i.log" "$bin/apprentice-actor" --config "$cfg" --id "actor-$i" --index "$i" \
-    --num-actors "$actors" --cpu "$other" --log-level debug
-done
-start learner "$tmp/$name-learner.log" taskset -c 0 "$bin/apprentice-learner" --config "$cfg" --id learner
-wait_until "$tmp/$name.csv" learner_updates 1
-window=$((2 * window)) warmup=$((2 * warmup)) measure "$tmp/$name.csv" learner_updates replay_inserts
-stop_pids
-read -r dt dupdates dinserts <"$tmp/delta"
-updates=$(per "$dupdates" "$dt") inserts=$(per "$dinserts" "$dt")
-nets_after=$(nets_rate)
-train_ratio=$(awk -v u="$updates" -v b="$nets_before" -v c="$nets_after" 'BEGIN { printf "%.2f", (b + c > 0 ? 2 * u / (b + c) : 0) }')
-learner_ms=$(per "$(role_cpu learner)" "$dupdates" 1e3)
-nets_ms=$(awk '{ s += $1; n++ } END { printf "%.3f", n ? s / n : 0 }' "$tmp/nets-cpu")
-train_cpu_ratio=$(awk -v a="$nets_ms" -v b="$learner_ms" 'BEGIN { printf "%.2f", (b > 0 ? a / b : 0) }')
-echo "train: learner $updates updates/s (batch 256, 256-256, one update per inserted step: $inserts steps/s inserted);" \
-  "nets_bench DDPG on the same core $nets_before before, $nets_after after: ratio $train_ratio;" \
-  "CPU per update: learner $learner_ms ms against nets_bench $nets_ms ms: cpu ratio $train_cpu_ratio;" \
-  "replay server per 256-sample batch (with the inserts) $(per "$(role_cpu replay)" "$dupdates" 1e3) ms"
+actors=2 train_ratio=nan train_cpu_ratio=nan p50=nan p99=nan
+if [[ "$phases" == *" train "* ]]; then
+  : >"$tmp/nets-cpu"
+  nets_before=$(nets_rate)
+  name="bench-cluster-train-$$"
+  cfg=$(config "$name" uniform 256)
+  start monitor "$tmp/$name-monitor.log" "$bin/apprentice-monitor" --run "$name" --plain --period 0.5 --csv "$tmp/$name.csv"
+  start replay "$tmp/$name-replay.log" taskset -c "$other-$((cores - 1))" "$bin/apprentice-replay-server" --config "$cfg" --id replay
+  sleep 1
+  for ((i = 0; i < actors; i++)); do
+    start actor "$tmp/$name-actor-$i.log" "$bin/apprentice-actor" --config "$cfg" --id "actor-$i" --index "$i" \
+      --num-actors "$actors" --cpu "$other" --log-level debug
+  done
+  start learner "$tmp/$name-learner.log" taskset -c 0 "$bin/apprentice-learner" --config "$cfg" --id learner
+  wait_until "$tmp/$name.csv" learner_updates 1
+  window=$((2 * window)) warmup=$((2 * warmup)) measure "$tmp/$name.csv" learner_updates replay_inserts
+  stop_pids
+  read -r dt dupdates dinserts <"$tmp/delta"
+  updates=$(per "$dupdates" "$dt") inserts=$(per "$dinserts" "$dt")
+  nets_after=$(nets_rate)
+  train_ratio=$(awk -v u="$updates" -v b="$nets_before" -v c="$nets_after" 'BEGIN { printf "%.2f", (b + c > 0 ? 2 * u / (b + c) : 0) }')
+  learner_ms=$(per "$(role_cpu learner)" "$dupdates" 1e3)
+  nets_ms=$(awk '{ s += $1; n++ } END { printf "%.3f", n ? s / n : 0 }' "$tmp/nets-cpu")
+  train_cpu_ratio=$(awk -v a="$nets_ms" -v b="$learner_ms" 'BEGIN { printf "%.2f", (b > 0 ? a / b : 0) }')
+  echo "train: learner $updates updates/s (batch 256, 256-256, one update per inserted step: $inserts steps/s inserted);" \
+    "nets_bench DDPG on the same core $nets_before before, $nets_after after: ratio $train_ratio;" \
+    "CPU per update: learner $learner_ms ms against nets_bench $nets_ms ms: cpu ratio $train_cpu_ratio;" \
+    "replay server per 256-sample batch (with the inserts) $(per "$(role_cpu replay)" "$dupdates" 1e3) ms"
+fi
 
 # Weights latency, with the rate limiter off (samples_per_insert 0): throttled actors block on the
 # replay server and adopt only the versions published while they step (a few in the window
 # above), so the latency runs on its own: same processes, same pinning, actors stepping freely.
-name="bench-cluster-weights-$$"
-cfg=$(config "$name" uniform 0)
-start replay "$tmp/$name-replay.log" taskset -c "$other-$((cores - 1))" "$bin/apprentice-replay-server" --config "$cfg" --id replay
-start monitor "$tmp/$name-monitor.log" "$bin/apprentice-monitor" --run "$name" --plain --period 0.5 --csv "$tmp/$name.csv"
-sleep 1
-for ((i = 0; i < actors; i++)); do
-  start actor "$tmp/$name-actor-$i.log" "$bin/apprentice-actor" --config "$cfg" --id "actor-$i" --index "$i" \
-    --num-actors "$actors" --cpu "$other" --log-level debug
-done
-start learner "$tmp/$name-learner.log" taskset -c 0 "$bin/apprentice-learner" --config "$cfg" --id learner
-wait_until "$tmp/$name.csv" learner_updates 1
-window=$((2 * window)) measure "$tmp/$name.csv" learner_updates
-stop_pids
-# Per version adopted by every actor, the slowest actor's publication → acting.
-for ((i = 0; i < actors; i++)); do
-  sed -nE "s/.*weights v([0-9]+) acting ([0-9.]+) ms after publication.*/$i \1 \2/p" "$tmp/$name-actor-$i.log"
-done >"$tmp/latency"
-pct() {  # q: the q-quantile (nearest rank) of the numbers on stdin
-  sort -g | awk -v q="$1" '{ a[NR] = $1 } END { if (NR == 0) print 0; else printf "%.2f\n", a[int(q * (NR - 1) + 0.5) + 1] }'
-}
-awk -v n="$actors" '{ seen[$2]++; if ($3 > worst[$2]) worst[$2] = $3 } END { for (v in seen) if (seen[v] == n) print worst[v] }' \
-  "$tmp/latency" >"$tmp/latency-every"
-versions=$(wc -l <"$tmp/latency-every")
-p50=$(pct 0.5 <"$tmp/latency-every") p99=$(pct 0.99 <"$tmp/latency-every")
-all_p50=$(awk '{ print $3 }' "$tmp/latency" | pct 0.5) all_p99=$(awk '{ print $3 }' "$tmp/latency" | pct 0.99)
-echo "weights: $versions versions adopted by all $actors actors; publication → every actor acting p50 $p50 ms, p99 $p99 ms" \
-  "(each actor alone: p50 $all_p50 ms, p99 $all_p99 ms; load $(cut -d' ' -f1 /proc/loadavg))"
+if [[ "$phases" == *" weights "* ]]; then
+  name="bench-cluster-weights-$$"
+  cfg=$(config "$name" uniform 0)
+  start replay "$tmp/$name-replay.log" taskset -c "$other-$((cores - 1))" "$bin/apprentice-replay-server" --config "$cfg" --id replay
+  start monitor "$tmp/$name-monitor.log" "$bin/apprentice-monitor" --run "$name" --plain --period 0.5 --csv "$tmp/$name.csv"
+  sleep 1
+  for ((i = 0; i < actors; i++)); do
+    start actor "$tmp/$name-actor-$i.log" "$bin/apprentice-actor" --config "$cfg" --id "actor-$i" --index "$i" \
+      --num-actors "$actors" --cpu "$other" --log-level debug
+  done
+  start learner "$tmp/$name-learner.log" taskset -c 0 "$bin/apprentice-learner" --config "$cfg" --id learner
+  wait_until "$tmp/$name.csv" learner_updates 1
+  window=$((2 * window)) measure "$tmp/$name.csv" learner_updates
+  stop_pids
+  # Per version adopted by every actor, the slowest actor's publication → acting; only versions
+  # adopted inside the window (the first weights reach actors still starting, the last ones actors
+  # already stopping).
+  from=$(sed -n 1p "$tmp/window") to=$(sed -n 2p "$tmp/window")
+  for ((i = 0; i < actors; i++)); do
+    sed -nE "s/^\[([0-9:.]+)\].*weights v([0-9]+) acting ([0-9.]+) ms after publication.*/\1 $i \2 \3/p" "$tmp/$name-actor-$i.log" |
+      awk -v from="$from" -v to="$to" '$1 >= from && $1 <= to { print $2, $3, $4 }'
+  done >"$tmp/latency"
+  pct() {  # q: the q-quantile (nearest rank) of the numbers on stdin
+    sort -g | awk -v q="$1" '{ a[NR] = $1 } END { if (NR == 0) print 0; else printf "%.2f\n", a[int(q * (NR - 1) + 0.5) + 1] }'
+  }
+  awk -v n="$actors" '{ seen[$2]++; if ($3 > worst[$2]) worst[$2] = $3 } END { for (v in seen) if (seen[v] == n) print worst[v] }' \
+    "$tmp/latency" >"$tmp/latency-every"
+  versions=$(wc -l <"$tmp/latency-every")
+  p50=$(pct 0.5 <"$tmp/latency-every") p99=$(pct 0.99 <"$tmp/latency-every")
+  all_p50=$(awk '{ print $3 }' "$tmp/latency" | pct 0.5) all_p99=$(awk '{ print $3 }' "$tmp/latency" | pct 0.99)
+  echo "weights: $versions versions adopted by all $actors actors; publication → every actor acting p50 $p50 ms, p99 $p99 ms" \
+    "(each actor alone: p50 $all_p50 ms, p99 $all_p99 ms; load $(cut -d' ' -f1 /proc/loadavg))"
+fi
 echo "RESULT cluster collect_ratio_a1=${ratio[1]} collect_ratio_a2=${ratio[2]} collect_ratio_a4=${ratio[4]}" \
   "collect_ratio_a8=${ratio[8]} train_ratio=$train_ratio weights_latency_p50_ms=$p50 weights_latency_p99_ms=$p99" \
   "collect_cpu_ratio_a1=${cpu_ratio[1]} collect_cpu_ratio_a2=${cpu_ratio[2]} collect_cpu_ratio_a4=${cpu_ratio[4]}" \
