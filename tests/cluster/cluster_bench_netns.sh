@@ -45,7 +45,8 @@ for ((c = 0; c < cores; c++)); do
 done
 wait
 raw=$(cat "$tmp"/raw-* | awk '{ s += $1 } END { printf "%.1f", s }')
-in_host() { local ns=${hosts[$(($1 - 1))]}; shift; ip netns exec "$ns" env CYCLONEDDS_URI="file://$tmp/dds.xml" "$@"; }
+# (always run in the background: exec makes $! the process itself)
+in_host() { local ns=${hosts[$(($1 - 1))]}; shift; exec ip netns exec "$ns" env CYCLONEDDS_URI="file://$tmp/dds.xml" "$@"; }
 in_host 1 "$bin/apprentice-monitor" --run "$name" --plain --period 0.5 --csv "$tmp/monitor.csv" >"$tmp/monitor.log" 2>&1 &
 pids+=($!)
 in_host 1 "$bin/apprentice-replay-server" --config "$tmp/run.yaml" --id replay >"$tmp/replay.log" 2>&1 &
