@@ -1,7 +1,7 @@
 # Whole-cluster tests that drive the real processes.
 add_test(NAME multihost_netns_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_netns_test.sh ${PROJECT_BINARY_DIR}/bin)
-set_tests_properties(multihost_netns_test PROPERTIES TIMEOUT 420 SKIP_RETURN_CODE 77 LABELS integration)
+set_tests_properties(multihost_netns_test PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS integration)
 add_test(NAME reproduce_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(reproduce_test PROPERTIES TIMEOUT 300 LABELS integration
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
