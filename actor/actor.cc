@@ -12,6 +12,7 @@
 #include "core/common/signals.h"
 #include "core/dds/dds_error.h"
 #include "core/dds/sequence.h"
+#include "core/replay/shards.h"
 
 namespace apprentice::actor {
 namespace {
@@ -22,10 +23,16 @@ using Clock = std::chrono::steady_clock;
 // stops the actor within a few chunks instead of hundreds (the replay ratio then holds).
 // Write batching packs the K chunks of one step into full packets (Run() flushes once per step):
 // about a third of the sendmsg calls, as ddsperf does (scripts/bench/dds.sh).
-dds::QosOptions ChunkQos(const ActorSettings& s) {
+// With replay shards, the chunks go to the run's partition (discriminator server, on-policy
+// learner) and to the partition of this actor's shard (index mod shards), whose server alone
+// reads that one: no other shard sees them or holds the actor back.
+dds::QosOptions ChunkQos(const ActorSettings& s, const std::string& run, int index) {
   dds::QosOptions q;
   q.stream_max_samples = s.publish_backlog;
   q.write_batching = true;
+  if (s.replay_shards > 1)
+    q.partitions = {run, replay::ShardPartition(run, replay::ShardOfActor(index, s.replay_shards),
+                                                s.replay_shards)};
   return q;
 }
 
@@ -41,7 +48,8 @@ Actor::Actor(dds::Node& node, const Config& config, ActorIdentity identity)
                {settings_.learner_id, settings_.max_weights_version_jump}),
       control_(node, "actor", &rejects_),
       chunk_writer_(node, dds::TopicTraits<dds::TrajectoryChunk>::kName,
-                    dds::TopicTraits<dds::TrajectoryChunk>::kKind, ChunkQos(settings_)),
+                    dds::TopicTraits<dds::TrajectoryChunk>::kKind,
+                    ChunkQos(settings_, node.run_id(), identity.index)),
       episode_writer_(node),
       stats_writer_(node),
       assembler_(settings_.num_envs, envs_.spec().obs_dim, envs_.spec().act_dim,
@@ -64,6 +72,10 @@ Actor::Actor(dds::Node& node, const Config& config, ActorIdentity identity)
   spdlog::info("actor {} of {}: task {} (obs {}, act {}), {} envs, chunks of {}, noise σ {:.3f}",
                identity.index, identity.count, settings_.task, envs_.spec().obs_dim,
                envs_.spec().act_dim, settings_.num_envs, settings_.chunk_length, noise_.sigma());
+  if (settings_.replay_shards > 1)
+    spdlog::info("feeding replay shard {} of {}",
+                 replay::ShardOfActor(identity.index, settings_.replay_shards),
+                 settings_.replay_shards);
   if (!identity_.counters_path.empty()) {
     const std::filesystem::path parent =
         std::filesystem::path(identity_.counters_path).parent_path();

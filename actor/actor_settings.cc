@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/replay/shards.h"
 #include "core/runtime/config_check.h"
 
 namespace apprentice::actor {
@@ -80,6 +81,7 @@ ActorSettings ReadActorSettings(const Config& c) {
       "actor.max_weights_version_jump", s.max_weights_version_jump,
       {"weights more than this many versions ahead of the acting ones are rejected (a forged "
        "huge version would otherwise outrank the learner's for ever; 0: no bound)"});
+  s.replay_shards = replay::ReadReplayShards(c);
   return s;
 }
 

@@ -37,6 +37,7 @@ struct ActorSettings {
   uint64_t eval_every_env_steps = 0;   // 0: every new policy version
   std::string learner_id = "learner";  // dds.learner_id: the only sender of weights taken
   uint64_t max_weights_version_jump = 1000000;
+  int replay_shards = 1;  // replay.shards: actor i feeds shard i mod replay_shards
 };
 
 // Throws Error(kConfig) naming the field on a bad value.

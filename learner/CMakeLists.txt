@@ -10,6 +10,7 @@ apprentice_library(apprentice_learner
   SOURCES
     checkpoint_file.cc
     sample_client.cc
+    sharded_sample_client.cc
     learner_stats.cc
     ddpgfd/settings.cc
     ddpgfd/targets.cc
@@ -19,6 +20,6 @@ apprentice_library(apprentice_learner
     learner_loop.cc
     algorithms.cc
     learner.cc
-  DEPS apprentice_learner_common apprentice_learner_pofd apprentice_replay_data apprentice_shaping apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
+  DEPS apprentice_learner_common apprentice_learner_pofd apprentice_replay_data apprentice_replay_shards apprentice_shaping apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
        Threads::Threads)
 apprentice_executable(apprentice-learner SOURCES main.cc DEPS apprentice_learner CLI11::CLI11)

@@ -38,14 +38,23 @@ void LearnerStatsPublisher::Publish(const LearnerStatsFields& f) {
   writer_.Write(msg);
 }
 
-ReplayProgress::ReplayProgress(dds::Node& node) : reader_(node), validator_(node.run_id(), {}, nullptr) {}
+ReplayProgress::ReplayProgress(dds::Node& node)
+    : reader_(node), validator_(node.run_id(), {}, nullptr) {}
 
 void ReplayProgress::Poll() {
   reader_.TakeValid(validator_, [&](const dds::ReplayStats& s) {
-    env_steps_ = std::max<uint64_t>(env_steps_, s.total_inserts);
-    size_ = s.size;
+    auto& [inserts, size] = by_sender_[std::string(dds::GetString(s.header.sender_id))];
+    inserts = std::max<uint64_t>(inserts, s.total_inserts);
+    size = s.size;
     seen_ = true;
   });
+  uint64_t inserts = 0, size = 0;
+  for (const auto& [sender, figures] : by_sender_) {
+    inserts += figures.first;
+    size += figures.second;
+  }
+  env_steps_ = std::max(env_steps_, inserts);
+  size_ = size;
 }
 
 }  // namespace apprentice::learner

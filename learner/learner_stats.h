@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,7 +42,8 @@ class LearnerStatsPublisher {
   std::vector<dds::NamedValue> extra_;
 };
 
-// Follows ReplayStats: the newest total_inserts (agent steps stored, demos excluded).
+// Follows ReplayStats: the newest total_inserts (agent steps stored, demos excluded) and size,
+// summed over the replay servers heard from (one per shard, by sender id).
 class ReplayProgress {
  public:
   explicit ReplayProgress(dds::Node& node);
@@ -55,6 +57,7 @@ class ReplayProgress {
   dds::Validator<dds::ReplayStats> validator_;
   uint64_t env_steps_ = 0, size_ = 0;
   bool seen_ = false;
+  std::map<std::string, std::pair<uint64_t, uint64_t>> by_sender_;  // inserts, size
 };
 
 // Running mean of values added since the last Take(), for stats windows.

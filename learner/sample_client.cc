@@ -45,16 +45,21 @@ void CopyReply(const dds::SampleReply& r, replay::SampleBatch& b) {
 
 const char* NextStatusName(NextStatus status) {
   switch (status) {
-    case NextStatus::kOk: return "ok";
-    case NextStatus::kTimeout: return "timeout";
-    case NextStatus::kBadRequest: return "bad request";
-    case NextStatus::kClosed: return "closed";
+    case NextStatus::kOk:
+      return "ok";
+    case NextStatus::kTimeout:
+      return "timeout";
+    case NextStatus::kBadRequest:
+      return "bad request";
+    case NextStatus::kClosed:
+      return "closed";
   }
   return "?";
 }
 
 SampleClient::SampleClient(dds::Node& node, SampleClientOptions options, SampleSpec spec)
-    : node_(node), options_(options), spec_(std::move(spec)) {
+    : node_(node), options_(options) {
+  specs_[0] = std::move(spec);
   if (options_.prefetch < 1 || options_.prefetch > 8)
     throw Error(ErrorCode::kInvalidArgument, "sample client: prefetch must be in [1, 8]");
   // Request ids start from the clock so a restarted learner's ids never collide with replies
@@ -79,7 +84,7 @@ SampleClientCounters SampleClient::counters() const {
   std::lock_guard lock(mu_);
   SampleClientCounters c = counters_;
   c.in_flight = in_flight_.size();
-  c.ready = ready_.size();
+  c.ready = ready_[0].size() + ready_[1].size();
   return c;
 }
 
@@ -90,27 +95,42 @@ double SampleClient::wait_seconds() const {
 
 SampleSpec SampleClient::spec() const {
   std::lock_guard lock(mu_);
-  return spec_;
+  return specs_[0];
 }
 
-void SampleClient::Reconfigure(const SampleSpec& spec) {
+void SampleClient::Reconfigure(const SampleSpec& spec, int stream) {
+  if (stream < 0 || stream >= kStreams)
+    throw Error(ErrorCode::kInvalidArgument, "sample client: no such stream");
   std::lock_guard lock(mu_);
-  spec_ = spec;
+  specs_[stream] = spec;
   ++generation_;
   in_flight_.clear();  // their replies will be ignored
   if (loop_reader_ != nullptr) loop_reader_->Wake();
-  while (!ready_.empty()) {
-    free_.push_back(std::move(ready_.front()));
-    ready_.pop_front();
+  for (auto& ready : ready_) {
+    while (!ready.empty()) {
+      free_.push_back(std::move(ready.front()));
+      ready.pop_front();
+    }
   }
   bad_request_.clear();
   consecutive_bad_requests_ = 0;
 }
 
+void SampleClient::Pause(bool paused, int stream) {
+  if (stream < 0 || stream >= kStreams)
+    throw Error(ErrorCode::kInvalidArgument, "sample client: no such stream");
+  std::lock_guard lock(mu_);
+  paused_[stream] = paused;
+  if (loop_reader_ != nullptr) loop_reader_->Wake();
+}
+
 NextStatus SampleClient::Next(replay::SampleBatch* out, std::chrono::milliseconds timeout,
-                              std::string* message) {
+                              std::string* message, int stream) {
+  if (stream < 0 || stream >= kStreams)
+    throw Error(ErrorCode::kInvalidArgument, "sample client: no such stream");
   const auto start = Clock::now();
   std::unique_lock lock(mu_);
+  auto& ready_ = this->ready_[stream];
   cv_.wait_for(lock, timeout, [&] { return closed_ || !ready_.empty() || !bad_request_.empty(); });
   wait_s_ += std::chrono::duration<double>(Clock::now() - start).count();
   if (!ready_.empty()) {
@@ -128,8 +148,12 @@ NextStatus SampleClient::Next(replay::SampleBatch* out, std::chrono::millisecond
 }
 
 void SampleClient::Loop() {
-  dds::Writer<dds::SampleRequest> writer(node_);
-  dds::Reader<dds::SampleReply> reader(node_);
+  dds::QosOptions qos;
+  qos.partitions = options_.partitions;
+  dds::Writer<dds::SampleRequest> writer(node_, dds::TopicTraits<dds::SampleRequest>::kName,
+                                         dds::TopicTraits<dds::SampleRequest>::kKind, qos);
+  dds::Reader<dds::SampleReply> reader(node_, dds::TopicTraits<dds::SampleReply>::kName,
+                                       dds::TopicTraits<dds::SampleReply>::kKind, qos);
   dds::ValidationLimits limits;
   limits.obs_dim = options_.obs_dim;
   limits.act_dim = options_.act_dim;
@@ -166,25 +190,37 @@ void SampleClient::Loop() {
       const int matched = writer.MatchedReaders();
       counters_.matched_servers = matched;
       const bool server_there = matched > 0;
-      while (server_there && bad_request_.empty() &&
-             static_cast<int>(in_flight_.size() + ready_.size()) < options_.prefetch) {
-        dds::SampleRequest req{};
-        req.request_id = next_request_id_++;
-        dds::SetString(req.table, spec_.table);
-        req.batch_size = spec_.batch_size;
-        req.sequence_length = spec_.sequence_length;
-        req.timeout_ms = spec_.timeout_ms;
-        req.min_demo_fraction = spec_.min_demo_fraction;
-        in_flight_[req.request_id] =
-            InFlight{generation_, now + std::chrono::milliseconds(spec_.timeout_ms) + options_.reply_grace};
-        ++counters_.requests;
-        lock.unlock();  // a write may block on flow control: never under the lock
-        const dds::WriteResult wr = writer.Write(req);
-        lock.lock();
-        if (wr != dds::WriteResult::kOk) {
-          in_flight_.erase(req.request_id);
-          break;
+      for (int stream = 0; stream < kStreams; ++stream) {
+        const SampleSpec spec = specs_[stream];  // a copy: the lock is let go around each write
+        auto outstanding = [&] {
+          size_t n = ready_[stream].size();
+          for (const auto& [id, f] : in_flight_) n += f.stream == stream ? 1 : 0;
+          return static_cast<int>(n);
+        };
+        bool sent_all = true;
+        while (server_there && !paused_[stream] && bad_request_.empty() &&
+               outstanding() < options_.prefetch) {
+          dds::SampleRequest req{};
+          req.request_id = next_request_id_++;
+          dds::SetString(req.table, spec.table);
+          req.batch_size = spec.batch_size;
+          req.sequence_length = spec.sequence_length;
+          req.timeout_ms = spec.timeout_ms;
+          req.min_demo_fraction = spec.min_demo_fraction;
+          in_flight_[req.request_id] =
+              InFlight{generation_, stream,
+                       now + std::chrono::milliseconds(spec.timeout_ms) + options_.reply_grace};
+          ++counters_.requests;
+          lock.unlock();  // a write may block on flow control: never under the lock
+          const dds::WriteResult wr = writer.Write(req);
+          lock.lock();
+          if (wr != dds::WriteResult::kOk) {
+            in_flight_.erase(req.request_id);
+            sent_all = false;
+            break;
+          }
         }
+        if (!sent_all) break;
       }
     }
     // 2. Take replies addressed to us.
@@ -229,6 +265,7 @@ void SampleClient::Loop() {
         ++counters_.ignored;
         return;
       }
+      const int stream = it->second.stream;
       in_flight_.erase(it);
       switch (r.status) {
         case apprentice_msg_SAMPLE_OK: {
@@ -248,7 +285,7 @@ void SampleClient::Loop() {
           }
           ++counters_.ok;
           consecutive_bad_requests_ = 0;
-          ready_.push_back(std::move(batch));
+          ready_[stream].push_back(std::move(batch));
           cv_.notify_all();
           break;
         }

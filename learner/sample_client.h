@@ -29,6 +29,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/dds/node.h"
 #include "core/dds/reader.h"
@@ -50,6 +51,9 @@ struct SampleClientOptions {
   int prefetch = 2;  // outstanding requests, 1..8
   std::chrono::milliseconds reply_grace{2000};
   std::string replay_id;  // the replay server's sender id ("": any)
+  // The DDS partitions of requests and replies (empty: the run's): a replay shard's
+  // (core/replay/shards.h). ShardedSampleClient makes one client per shard.
+  std::vector<std::string> partitions;
 };
 
 struct SampleClientCounters {
@@ -83,12 +87,17 @@ class SampleClient {
   SampleClient(const SampleClient&) = delete;
   SampleClient& operator=(const SampleClient&) = delete;
 
-  // Waits up to timeout for the next batch and swaps it into *out (out's old buffers are
-  // recycled). kBadRequest leaves the server's message in *message.
+  // Waits up to timeout for the next batch of `stream` and swaps it into *out (out's old buffers
+  // are recycled). kBadRequest leaves the server's message in *message.
   NextStatus Next(replay::SampleBatch* out, std::chrono::milliseconds timeout,
-                  std::string* message = nullptr);
-  // Later requests follow spec; batches and requests of the old spec are dropped.
-  void Reconfigure(const SampleSpec& spec);
+                  std::string* message = nullptr, int stream = 0);
+  // Later requests of `stream` follow spec; batches and requests in flight (of every stream) are
+  // dropped. Stream 1 (off until configured) is a second spec served by the same server over
+  // the same writer: a replay shard's demonstrations beside its batches (ShardedSampleClient);
+  // each stream keeps up to `prefetch` requests outstanding.
+  void Reconfigure(const SampleSpec& spec, int stream = 0);
+  // Paused: no new requests of that stream go out (those in flight are still taken).
+  void Pause(bool paused, int stream = 0);
   // Stops the background thread; Next() then returns kClosed. Idempotent.
   void Close();
 
@@ -98,8 +107,10 @@ class SampleClient {
   SampleSpec spec() const;
 
  private:
+  static constexpr int kStreams = 2;
   struct InFlight {
     uint64_t generation;
+    int stream;
     std::chrono::steady_clock::time_point deadline;
   };
   void Loop();
@@ -108,10 +119,10 @@ class SampleClient {
   SampleClientOptions options_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
-  SampleSpec spec_;
+  SampleSpec specs_[kStreams];
   uint64_t generation_ = 0;
   std::map<uint64_t, InFlight> in_flight_;  // request id → request
-  std::deque<replay::SampleBatch> ready_;
+  std::deque<replay::SampleBatch> ready_[kStreams];
   std::deque<replay::SampleBatch> free_;
   std::string bad_request_;
   int consecutive_bad_requests_ = 0;
@@ -120,6 +131,7 @@ class SampleClient {
   uint64_t next_request_id_ = 1;
   uint64_t first_request_id_ = 1;
   std::atomic<bool> closed_{false};
+  bool paused_[kStreams] = {false, true};  // under mu_; stream 1 until configured
   // The loop's reply reader while it runs (under mu_): a slot freed by Next() wakes the loop's
   // wait so the next request goes out at once, not when the wait times out.
   dds::Reader<dds::SampleReply>* loop_reader_ = nullptr;

@@ -18,4 +18,4 @@ apprentice_library(apprentice_replay_service
   DEPS apprentice_replay apprentice_dds apprentice_runtime apprentice_envs)
 apprentice_executable(apprentice-replay-server
   SOURCES main.cc
-  DEPS apprentice_replay_service CLI11::CLI11)
+  DEPS apprentice_replay_service apprentice_replay_shards CLI11::CLI11)

@@ -1,6 +1,10 @@
 // apprentice-replay-server: prioritized replay seeded with demonstrations, served over DDS.
 //   apprentice-replay-server --config configs/x.yaml [--resume] [--set
-//   replay.tables.prioritized.capacity=200000]
+//   replay.tables.prioritized.capacity=200000] [--shard K]
+// Shards (replay.shards = N > 1): the server owns shard K; its chunks, sample requests, replies
+// and priority updates travel in the shard's partition, its sender id is <dds.replay_id>-K, its
+// checkpoint <path stem>-K<ext>, and only shard 0 holds the demonstrations
+// (replay_server/README.md, Shards).
 // Checkpoints: every replay.checkpoint.every_s seconds, on SIGTERM/SIGINT, and on the
 // "checkpoint" control command; --resume restores replay.checkpoint.path at start.
 // Exit codes: 0 ok, 1 runtime failure, 2 usage or config error (bad demonstrations included).
@@ -9,12 +13,14 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <thread>
 
 #include "core/common/error.h"
 #include "core/common/signals.h"
 #include "core/dds/node.h"
+#include "core/replay/shards.h"
 #include "core/runtime/config_check.h"
 #include "core/runtime/control_listener.h"
 #include "core/runtime/process_main.h"
@@ -29,23 +35,51 @@ int main(int argc, char** argv) {
   runtime::AddCommonOptions(app, common);
   bool resume = false;
   app.add_flag("--resume", resume, "restore replay.checkpoint.path before serving");
+  int shard = 0;
+  app.add_option("--shard", shard, "the shard this server owns, 0..replay.shards-1 (default 0)")
+      ->check(CLI::Range(0, replay::kMaxReplayShards - 1));
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
-  const runtime::ConfigReaders readers{{"replay"},
-                                       [](const Config& c) { replay::ReplayServiceConfigFrom(c); }};
+  const runtime::ConfigReaders readers{{"replay"}, [](const Config& c) {
+                                         replay::ReplayServiceConfigFrom(c);
+                                         replay::ReadReplayShards(c);
+                                       }};
   return runtime::RunGuarded("replay", common, [&] {
-    if (auto code = runtime::AnswerConfigQuery(common, readers)) return *code;
+    if (auto code = runtime::AnswerConfigQuery(common, readers)) {
+      // The launcher starts this many servers (scripts/launch_cluster.sh).
+      if (common.plan && *code == 0)
+        std::printf("replay.shards=%d\n", replay::ReadReplayShards(runtime::LoadConfig(common)));
+      return *code;
+    }
     const Config config = runtime::LoadConfig(common);
     runtime::CheckProcessConfig(config, readers);
     replay::ReplayServiceConfig service_config = replay::ReplayServiceConfigFrom(config);
     service_config.resumed = resume;
+    const int shards = replay::ReadReplayShards(config);
+    if (shard >= shards)
+      throw Error(ErrorCode::kConfig, "--shard " + std::to_string(shard) + ": replay.shards is " +
+                                          std::to_string(shards) + " (shards 0.." +
+                                          std::to_string(shards - 1) + ")");
+    service_config.checkpoint_path =
+        replay::ShardCheckpointPath(service_config.checkpoint_path, shard, shards);
+    // Demonstrations in one shard only: replicated, they would weigh N times in the union.
+    if (shard > 0) service_config.demos_path.clear();
+    const std::string run = runtime::RunName(config);
+    const std::string replay_id = runtime::ReadDdsTrust(config).replay_id;
     dds::Node node(
-        {runtime::DomainId(config), runtime::RunName(config), runtime::SenderId(common, "replay")});
-    if (const std::string id = runtime::ReadDdsTrust(config).replay_id;
-        !id.empty() && id != node.sender_id())
+        {runtime::DomainId(config), run,
+         runtime::SenderId(common, replay::ShardSenderId(replay_id.empty() ? "replay" : replay_id,
+                                                         shard, shards)),
+         replay::ShardServerPartitions(run, shard, shards)});
+    if (const std::string id = replay::ShardSenderId(replay_id, shard, shards);
+        !replay_id.empty() && id != node.sender_id())
       spdlog::warn(
-          "this replay server is '{}' but dds.replay_id is '{}': the learner will ignore its "
-          "replies (start it with --id {})",
-          node.sender_id(), id, id);
+          "this replay server is '{}' but shard {} of dds.replay_id '{}' is '{}': the learner "
+          "will ignore its replies (start it with --id {})",
+          node.sender_id(), shard, replay_id, id, id);
+    if (shards > 1)
+      spdlog::info("shard {} of {} (partition {}){}", shard, shards,
+                   replay::ShardPartition(run, shard, shards),
+                   shard == 0 ? ", with the demonstrations" : ", no demonstrations");
     replay::ReplayService service(node, service_config);
     if (resume) {
       if (service_config.checkpoint_path.empty()) {

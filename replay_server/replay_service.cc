@@ -490,6 +490,10 @@ void ReplayService::StatsLoop() {
       extra(s.name + ".invalid_priority_updates", static_cast<double>(s.invalid_priority_updates));
       extra(s.name + ".rejected_steps", static_cast<double>(s.rejected_steps));
       extra(s.name + ".lost_to_restarts", static_cast<double>(s.lost_to_restarts));
+      // The table's priority mass Σ p^α: a sharded learner splits its batches by it.
+      extra(s.name + ".weight_sum", s.weight_mean * static_cast<double>(s.size));
+      extra(s.name + ".demo_weight_sum", s.demo_weight_sum);
+      extra(s.name + ".priority_updates", static_cast<double>(s.priority_updates));
     }
     const RateWindow::Rates rates = window.Update(total, std::chrono::steady_clock::now());
     std::vector<std::string> reject_names;

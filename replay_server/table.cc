@@ -303,6 +303,7 @@ TableStats Table::StatsLocked() const {
   s.size = storage_->size();
   s.demo_count = storage_->demo_count();
   s.weight_mean = s.size > 0 ? selector_->Mass(0, storage_->num_slots()) / s.size : 0.0;
+  s.demo_weight_sum = s.demo_count > 0 ? selector_->Mass(0, s.demo_count) : 0.0;
   s.priority_max = max_priority_;
   s.beta = beta_(stats_.batches);
   s.rate_limiter_diff = limiter_.diff();

@@ -34,6 +34,7 @@ struct TableStats {
   uint64_t rejected_steps = 0;    // steps of rejected training chunks (rate-limit retries aside)
   uint64_t lost_to_restarts = 0;  // steps taken in after the last checkpoint of a server that died
   double weight_mean = 0.0;       // mean selection weight p^α over live items
+  double demo_weight_sum = 0.0;   // Σ p^α over the demonstrations
   double priority_max = 0.0;      // largest raw priority seen (new items get it)
   double beta = 1.0;              // β of the next batch
   double rate_limiter_diff = 0.0;

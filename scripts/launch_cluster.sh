@@ -18,9 +18,11 @@
 #   --steps N              stop after N env steps (default: budget.env_steps of the config)
 #   --seconds S            stop after S seconds (default: budget.wall_s of the config)
 #   --set key=value        config override (repeatable)
+#   --replay-shards N      N replay servers, each owning one shard (replay.shards; default: the
+#                          config's, 1): actor i feeds shard i mod N, the learner samples them all
 #   --resume DIR           continue runs/<name> from its checkpoints (a missing one is an error)
 #   --allow-fresh ROLE     with --resume: start ROLE (replay, learner, discriminator) fresh when its
-#                          checkpoint is missing (repeatable)
+#                          checkpoint is missing (repeatable; replay: every shard)
 #   --hosts FILE           also start actors on remote hosts over ssh (deploy/README.md); implies --secure
 #   --secure               DDS Security: make (or reuse) the run's certificates in <run dir>/certs
 #                          (scripts/make_certs.sh) and start every process with its role's identity;
@@ -40,7 +42,7 @@ DEFAULT_CONFIG=configs/default.yaml
 launch_command=$(printf '%q ' "$0" "$@")  # as typed, for provenance.json
 
 usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; }
-config=$DEFAULT_CONFIG name="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1 secure="" video=1
+config=$DEFAULT_CONFIG name="" replay_shards_opt="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1 secure="" video=1
 overrides=() allow_fresh=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -51,6 +53,7 @@ while [ $# -gt 0 ]; do
     --steps) steps=$2; shift 2 ;;
     --seconds) seconds=$2; shift 2 ;;
     --set) overrides+=("$2"); shift 2 ;;
+    --replay-shards) replay_shards_opt=$2; shift 2 ;;
     --resume) resume=$2; shift 2 ;;
     --allow-fresh)
       case "$2" in replay|learner|discriminator) allow_fresh+=("$2") ;;
@@ -68,6 +71,7 @@ while [ $# -gt 0 ]; do
 done
 [[ "$actors_per_core" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --actors-per-core must be a positive integer" >&2; exit 2; }
 [[ "$cores" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --cores must be a positive integer" >&2; exit 2; }
+[ -z "$replay_shards_opt" ] || [[ "$replay_shards_opt" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --replay-shards must be a positive integer" >&2; exit 2; }
 # A run that leaves this machine is secure unless told otherwise.
 [ -n "$secure" ] || { [ -n "$hosts" ] && secure=1 || secure=0; }
 
@@ -96,6 +100,8 @@ if [ -n "$resume" ]; then
 else
   [ -f "$config" ] || { echo "launch_cluster.sh: config file '$config' not found" >&2; exit 2; }
 fi
+# --replay-shards is the config key replay.shards for every process (and kept for --resume).
+[ -n "$replay_shards_opt" ] && overrides+=("replay.shards=$replay_shards_opt")
 plan_args=(--config "$config")
 [ -n "$name" ] && plan_args+=(--set "run.name=$name")
 for o in "${overrides[@]}"; do plan_args+=(--set "$o"); done
@@ -120,6 +126,15 @@ with_discriminator=$(plan_value discriminator)
 target_metric=$(plan_value budget.target.metric) target_value=$(plan_value budget.target.value)
 target_rounds=$(plan_value budget.target.rounds)
 plan replay-server apprentice-replay-server
+replay_shards=$(plan_value replay.shards)
+replay_shards=${replay_shards:-1}
+# One replay server per shard: key "replay" (id replay, logs/replay.log, checkpoints/replay.ckpt)
+# for one shard, else "replay-K" (--shard K, id replay-K, logs/replay-K.log, replay-K.ckpt).
+replay_keys=(replay)
+if [ "$replay_shards" -gt 1 ]; then
+  replay_keys=()
+  for ((k = 0; k < replay_shards; k++)); do replay_keys+=("replay-$k"); done
+fi
 plan actor apprentice-actor
 [ "$with_discriminator" = 1 ] && plan discriminator apprentice-discriminator
 
@@ -211,6 +226,8 @@ start_role() {  # key [resume flags...]
   local key=$1; shift
   case "$key" in
     replay) start replay replay-server "$run_dir/logs/replay.log" "$BIN/apprentice-replay-server" "${common[@]}" --id replay "$@" ;;
+    replay-*) start "$key" "replay server ${key#replay-}" "$run_dir/logs/$key.log" "$BIN/apprentice-replay-server" "${common[@]}" \
+                --shard "${key#replay-}" --id "$key" "$@" ;;
     discriminator) start discriminator discriminator "$run_dir/logs/discriminator.log" "$BIN/apprentice-discriminator" "${common[@]}" --id discriminator "$@" ;;
     learner) start learner learner "$run_dir/logs/learner.log" "$BIN/apprentice-learner" "${common[@]}" --id learner "$@" ;;
     evaluator) start evaluator evaluator "$run_dir/logs/evaluator.log" "$BIN/apprentice-actor" "${common[@]}" --eval --id evaluator ;;
@@ -232,8 +249,9 @@ monitor_csv=$run_dir/monitor.csv
 start monitor monitor "$run_dir/logs/monitor.log" "$BIN/apprentice-monitor" --run "$name" --plain \
   --csv "$monitor_csv" --jsonl "$run_dir/stats.jsonl" --record "$run_dir/stats.csv"
 sleep 0.5  # its readers join the DDS domain before anyone publishes
-start_role replay $(resume_flags replay)
-check_started replay 1
+for key in "${replay_keys[@]}"; do start_role "$key" $(resume_flags replay); done
+for key in "${replay_keys[@]}"; do check_started "$key" 1; done
+[ "$replay_shards" -gt 1 ] && echo "apprentice: $replay_shards replay shards (actor i feeds shard i mod $replay_shards; demonstrations in shard 0)"
 if [ "$with_discriminator" = 1 ]; then
   start_role discriminator $(resume_flags discriminator)
   check_started discriminator 1
@@ -348,7 +366,7 @@ while :; do
     [ "$SECONDS" -ge "${restart_at[$key]}" ] || continue
     unset "restart_at[$key]"
     case "$key" in
-      replay|learner|discriminator) start_role "$key" --resume --allow-fresh ;;
+      replay|replay-*|learner|discriminator) start_role "$key" --resume --allow-fresh ;;
       actor-*) start_role "$key" --resume ;;
       *) start_role "$key" ;;
     esac

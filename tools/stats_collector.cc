@@ -182,21 +182,33 @@ void StatsCollector::Poll() {
   });
   replay_.TakeValid(v_replay_, [&](const dds::ReplayStats& s) {
     Record("replay", s);
-    latest_.replay_size = s.size;
-    latest_.demo_count = s.demo_count;
-    latest_.replay_samples_per_s = s.samples_per_s;
-    latest_.replay_inserts = s.total_inserts;
     uint64_t rejects = 0;
     for (const auto& r : dds::View(s.rejects)) rejects += static_cast<uint64_t>(r.value);
-    latest_.replay_rejects = rejects;
     uint64_t rejected_steps = 0, lost = 0;
     for (const auto& v : dds::View(s.extra)) {
       const std::string_view name = dds::GetString(v.name);
       if (name.ends_with(".rejected_steps")) rejected_steps += static_cast<uint64_t>(v.value);
       if (name.ends_with(".lost_to_restarts")) lost += static_cast<uint64_t>(v.value);
     }
-    latest_.replay_rejected_steps = rejected_steps;
-    latest_.replay_lost = lost;
+    replay_state_[std::string(dds::GetString(s.header.sender_id))] = {
+        s.size, s.demo_count, s.total_inserts, rejects, rejected_steps, lost, s.samples_per_s};
+    ReplayState sum{};
+    for (const auto& [id, r] : replay_state_) {
+      sum.size += r.size;
+      sum.demo_count += r.demo_count;
+      sum.inserts += r.inserts;
+      sum.rejects += r.rejects;
+      sum.rejected_steps += r.rejected_steps;
+      sum.lost += r.lost;
+      sum.samples_per_s += r.samples_per_s;
+    }
+    latest_.replay_size = sum.size;
+    latest_.demo_count = sum.demo_count;
+    latest_.replay_samples_per_s = sum.samples_per_s;
+    latest_.replay_inserts = sum.inserts;
+    latest_.replay_rejects = sum.rejects;
+    latest_.replay_rejected_steps = sum.rejected_steps;
+    latest_.replay_lost = sum.lost;
   });
   discriminator_.TakeValid(v_disc_, [&](const dds::DiscriminatorStats& s) {
     Record("discriminator", s);

@@ -130,6 +130,12 @@ class StatsCollector {
     uint64_t rejects;
   };
   std::map<std::string, ActorState> actor_state_;
+  // The newest figures of each replay server (one per shard, by sender id): rows show their sum.
+  struct ReplayState {
+    uint64_t size, demo_count, inserts, rejects, rejected_steps, lost;
+    double samples_per_s;
+  };
+  std::map<std::string, ReplayState> replay_state_;
   RestartSafeCounts actor_steps_, actor_acked_;
   std::deque<double> train_returns_, train_sparse_, eval_returns_, eval_success_;
 };

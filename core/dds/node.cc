@@ -64,6 +64,39 @@ dds_entity_t Node::subscriber(bool bulk) {
   return Join(bulk).subscriber;
 }
 
+dds_entity_t Node::publisher(bool bulk, const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return publisher(bulk);
+  std::lock_guard lock(mutex_);
+  Membership& m = Join(bulk);
+  auto it = m.publishers.find(partitions);
+  if (it != m.publishers.end()) return it->second;
+  QosPtr qos = MakePartitionQos(partitions);
+  const dds_entity_t p = CheckDds(dds_create_publisher(m.participant->handle(), qos.get(), nullptr),
+                                  "creating publisher for partition " + partitions.front());
+  m.publishers.emplace(partitions, p);
+  return p;
+}
+
+dds_entity_t Node::subscriber(bool bulk, const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return subscriber(bulk);
+  std::lock_guard lock(mutex_);
+  Membership& m = Join(bulk);
+  auto it = m.subscribers.find(partitions);
+  if (it != m.subscribers.end()) return it->second;
+  QosPtr qos = MakePartitionQos(partitions);
+  const dds_entity_t s =
+      CheckDds(dds_create_subscriber(m.participant->handle(), qos.get(), nullptr),
+               "creating subscriber for partition " + partitions.front());
+  m.subscribers.emplace(partitions, s);
+  return s;
+}
+
+const std::vector<std::string>& Node::PartitionsOf(const std::string& topic) const {
+  static const std::vector<std::string> kRun;
+  const auto it = options_.topic_partitions.find(topic);
+  return it == options_.topic_partitions.end() ? kRun : it->second;
+}
+
 dds_entity_t Node::Topic(const char* name, const dds_topic_descriptor_t* descriptor, bool bulk) {
   std::lock_guard lock(mutex_);
   Membership& m = Join(bulk);

@@ -10,13 +10,14 @@
 // therefore uses domains D and D + 1.
 #pragma once
 
+#include <dds/dds.h>
+
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
-
-#include <dds/dds.h>
+#include <vector>
 
 #include "core/dds/participant.h"
 
@@ -26,6 +27,9 @@ struct NodeOptions {
   uint32_t domain_id = 0;
   std::string run_id;     // also the DDS partition
   std::string sender_id;  // this process's name within the run, e.g. "actor-3"
+  // Topics whose writers and readers join these partitions instead of the run's (replay shards,
+  // core/replay/shards.h); every other topic stays in the run's partition.
+  std::map<std::string, std::vector<std::string>> topic_partitions;
 };
 
 inline constexpr uint32_t kMaxDomainId = 231;
@@ -64,6 +68,11 @@ class Node {
   dds_entity_t participant(bool bulk = false);
   dds_entity_t publisher(bool bulk = false);
   dds_entity_t subscriber(bool bulk = false);
+  // A publisher/subscriber confined to these partitions (empty: the run's), created on first use.
+  dds_entity_t publisher(bool bulk, const std::vector<std::string>& partitions);
+  dds_entity_t subscriber(bool bulk, const std::vector<std::string>& partitions);
+  // The partitions a topic's endpoints join: NodeOptions::topic_partitions, else empty (the run's).
+  const std::vector<std::string>& PartitionsOf(const std::string& topic) const;
   // The topic of that name and type on the (bulk) participant, created on first use. Thread-safe.
   dds_entity_t Topic(const char* name, const dds_topic_descriptor_t* descriptor, bool bulk = false);
 
@@ -73,6 +82,8 @@ class Node {
     dds_entity_t publisher = 0;
     dds_entity_t subscriber = 0;
     std::map<std::string, dds_entity_t> topics;
+    // Publishers/subscribers of other partitions, by partition list.
+    std::map<std::vector<std::string>, dds_entity_t> publishers, subscribers;
   };
   Membership& Join(bool bulk);  // caller holds mutex_
 

@@ -1,5 +1,7 @@
 #include "core/dds/qos.h"
 
+#include <vector>
+
 namespace apprentice::dds {
 
 void SetDataRepresentation(dds_qos_t* qos) {
@@ -47,6 +49,14 @@ QosPtr MakeEndpointQos(TopicKind kind, const QosOptions& options) {
 QosPtr MakePartitionQos(const std::string& partition) {
   QosPtr qos(dds_create_qos());
   dds_qset_partition1(qos.get(), partition.c_str());
+  return qos;
+}
+
+QosPtr MakePartitionQos(const std::vector<std::string>& partitions) {
+  std::vector<const char*> names;
+  for (const std::string& p : partitions) names.push_back(p.c_str());
+  QosPtr qos(dds_create_qos());
+  dds_qset_partition(qos.get(), static_cast<uint32_t>(names.size()), names.data());
   return qos;
 }
 

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace apprentice::dds {
 
@@ -35,6 +36,8 @@ struct QosOptions {
   // writes (e.g. an actor's K chunks of one step), or the tail waits for the next write or for a
   // heartbeat-triggered retransmission. Every other writer keeps sending on each write.
   bool write_batching = false;
+  // The partitions the endpoint joins (empty: Node::PartitionsOf its topic, by default the run's).
+  std::vector<std::string> partitions;
 };
 
 struct QosDeleter {
@@ -57,6 +60,7 @@ QosPtr MakeTopicQos();
 QosPtr MakeEndpointQos(TopicKind kind, const QosOptions& options = {});
 // Publisher/subscriber QoS confining them to one partition (one per run).
 QosPtr MakePartitionQos(const std::string& partition);
+QosPtr MakePartitionQos(const std::vector<std::string>& partitions);
 
 const char* TopicKindName(TopicKind kind);
 

@@ -81,7 +81,9 @@ class Reader {
         listen_slots_(TopicTraits<T>::Descriptor(), sizeof(T), max_take) {
     QosPtr qos = MakeEndpointQos(kind, options);
     constexpr bool bulk = TopicTraits<T>::kBulk;
-    handle_ = CheckDds(dds_create_reader(node.subscriber(bulk),
+    const std::vector<std::string>& partitions =
+        options.partitions.empty() ? node.PartitionsOf(topic_name) : options.partitions;
+    handle_ = CheckDds(dds_create_reader(node.subscriber(bulk, partitions),
                                          node.Topic(topic_name, TopicTraits<T>::Descriptor(), bulk),
                                          qos.get(), nullptr),
                        std::string("creating reader on ") + topic_name);

@@ -8,12 +8,12 @@
 // send the packet; flushing an empty packet is a lock and a test).
 #pragma once
 
+#include <dds/dds.h>
+
 #include <atomic>
 #include <chrono>
 #include <string>
 #include <thread>
-
-#include <dds/dds.h>
 
 #include "core/dds/dds_error.h"
 #include "core/dds/node.h"
@@ -42,7 +42,8 @@ class Writer {
     QosPtr qos = MakeEndpointQos(kind, options);
     constexpr bool bulk = TopicTraits<T>::kBulk;
     // The (bulk) domain must exist before the batching switch: it only reaches existing domains.
-    const dds_entity_t publisher = node.publisher(bulk);
+    const dds_entity_t publisher = node.publisher(
+        bulk, options.partitions.empty() ? node.PartitionsOf(topic_name) : options.partitions);
     const dds_entity_t topic = node.Topic(topic_name, TopicTraits<T>::Descriptor(), bulk);
     batching_ = options.write_batching;
     // Flag first: a non-batching writer that sees batching in Cyclone also sees the flag.

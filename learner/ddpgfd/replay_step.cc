@@ -11,6 +11,7 @@
 #include "core/dds/writer.h"
 #include "core/envs/registry.h"
 #include "core/policy/policy_config.h"
+#include "core/replay/shards.h"
 #include "core/runtime/config_check.h"
 #include "core/runtime/rate_meter.h"
 #include "core/shaping/discriminator_follower.h"
@@ -21,6 +22,7 @@
 #include "learner/ddpgfd/settings.h"
 #include "learner/learner_stats.h"
 #include "learner/sample_client.h"
+#include "learner/sharded_sample_client.h"
 
 namespace apprentice::learner::ddpgfd {
 namespace {
@@ -42,7 +44,7 @@ class ReplayStep final : public LearnerAlgorithm {
         spec_(envs::MakeEnv(config.Get<std::string>("task.name"), config.Section("task"))->spec()),
         agent_(settings_, policy::ReadPolicyConfig(config, spec_), settings_.seed),
         progress_(node),
-        priority_writer_(node) {
+        shards_(replay::ReadReplayShards(config)) {
     if (settings_.shaping.uses_discriminator()) StartShaping(config);
     const double spi =
         config.Get<double>("replay.tables." + settings_.table + ".samples_per_insert", 0.0);
@@ -74,8 +76,16 @@ class ReplayStep final : public LearnerAlgorithm {
     co.prefetch = settings_.prefetch;
     co.replay_id = runtime::ReadDdsTrust(config_).replay_id;
     pretraining_ = counters_.pretrain_updates < settings_.pretrain_steps;
-    client_ =
-        std::make_unique<SampleClient>(node_, co, pretraining_ ? PretrainSpec() : TrainSpec());
+    ShardedSampleOptions so;
+    so.shards = shards_;
+    so.run = node_.run_id();
+    if (!co.replay_id.empty()) so.replay_id = co.replay_id;
+    const std::string table = "replay.tables." + settings_.table + ".";
+    so.min_size_to_sample = config_.Get<uint64_t>(table + "min_size_to_sample", 1000);
+    so.beta0 = settings_.table == "prioritized" ? config_.Get<double>(table + "beta0", 0.4) : 1.0;
+    so.seed = settings_.seed * 7919 + 17;
+    client_ = std::make_unique<ShardedSampleClient>(node_, co, so,
+                                                    pretraining_ ? PretrainSpec() : TrainSpec());
     update_rate_.Rate(agent_.updates());  // a resumed count is not a burst of updates
     phase_start_ = Clock::now();
     if (pretraining_) {
@@ -237,12 +247,7 @@ class ReplayStep final : public LearnerAlgorithm {
 
   void SendPriorities(replay::SampleBatch& batch) {
     priorities_ = agent_.priorities();
-    dds::PriorityUpdate msg{};
-    dds::SetString(msg.table, settings_.table);
-    msg.learner_updates = agent_.updates();
-    dds::Borrow(msg.keys, batch.keys);
-    dds::Borrow(msg.priorities, priorities_);
-    priority_writer_.Write(msg);
+    client_->SendPriorities(batch, priorities_, agent_.updates());  // each row to its shard
   }
 
  public:
@@ -258,7 +263,7 @@ class ReplayStep final : public LearnerAlgorithm {
   }
 
   LearnerStatsFields Stats(const ShellState& state, bool final) override {
-    const SampleClient& client = *client_;
+    const ShardedSampleClient& client = *client_;
     progress_.Poll();
     const auto now = Clock::now();
     const double wall = std::chrono::duration<double>(now - last_stats_time_).count();
@@ -302,6 +307,16 @@ class ReplayStep final : public LearnerAlgorithm {
         {"replay_size", static_cast<double>(progress_.replay_size())},
         {"paused", state.paused ? 1.0 : 0.0},
     };
+    if (client.shards() > 1) {  // the split across replay shards (replay_server/README.md)
+      const std::vector<ShardFigures> shards = client.figures();
+      for (size_t k = 0; k < shards.size(); ++k) {
+        const std::string p = "shard" + std::to_string(k) + ".";
+        f.extra.emplace_back(p + "rows", static_cast<double>(shards[k].rows));
+        f.extra.emplace_back(p + "expected_rows", shards[k].expected_rows);
+        f.extra.emplace_back(p + "mass", shards[k].mass);
+        f.extra.emplace_back(p + "priority_keys", static_cast<double>(shards[k].priority_keys));
+      }
+    }
     if (follower_) {
       // discriminator_version (the field) is the version the last shaped batch used; the newest
       // loaded one is polled before every update, so they differ only between a load and the next
@@ -382,8 +397,8 @@ class ReplayStep final : public LearnerAlgorithm {
   envs::EnvSpec spec_;
   DdpgfdAgent agent_;
   ReplayProgress progress_;
-  dds::Writer<dds::PriorityUpdate> priority_writer_;
-  std::unique_ptr<SampleClient> client_;  // from Start()
+  int shards_;                                   // replay.shards
+  std::unique_ptr<ShardedSampleClient> client_;  // from Start()
   replay::SampleBatch batch_;
   bool pretraining_ = false, warned_wait_ = false;
   Clock::time_point phase_start_;

@@ -23,6 +23,9 @@ set_tests_properties(reproducible_run_test PROPERTIES TIMEOUT 400 LABELS integra
 add_test(NAME fault_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(fault_test PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+add_test(NAME sharding_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sharding_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(sharding_test PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 add_test(NAME launcher_secure_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launcher_secure_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(launcher_secure_test PROPERTIES TIMEOUT 120 LABELS integration
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")

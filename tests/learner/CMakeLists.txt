@@ -6,6 +6,10 @@ apprentice_test(learner_loop_test SOURCES learner_loop_test.cc DEPS apprentice_l
 apprentice_test(learner_checkpoint_test SOURCES checkpoint_test.cc DEPS apprentice_learner LABELS unit TIMEOUT 60)
 apprentice_test(learner_sample_client_test SOURCES sample_client_test.cc
   DEPS apprentice_learner apprentice_replay_service LABELS integration TIMEOUT 90)
+apprentice_test(learner_shard_split_test SOURCES shard_split_test.cc
+  DEPS apprentice_replay_shards LABELS unit TIMEOUT 60)
+apprentice_test(learner_sharded_sample_client_test SOURCES sharded_sample_client_test.cc
+  DEPS apprentice_learner apprentice_replay_service LABELS integration TIMEOUT 90)
 apprentice_test(learner_cluster_dense_test SOURCES cluster_dense_test.cc
   DEPS apprentice_learner apprentice_demos LABELS integration TIMEOUT 330)
 target_compile_definitions(learner_cluster_dense_test PRIVATE
