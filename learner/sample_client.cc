@@ -191,7 +191,6 @@ void SampleClient::Loop() {
       counters_.matched_servers = matched;
       const bool server_there = matched > 0;
       for (int stream = 0; stream < kStreams; ++stream) {
-        const SampleSpec spec = specs_[stream];  // a copy: the lock is let go around each write
         auto outstanding = [&] {
           size_t n = ready_[stream].size();
           for (const auto& [id, f] : in_flight_) n += f.stream == stream ? 1 : 0;
@@ -200,6 +199,8 @@ void SampleClient::Loop() {
         bool sent_all = true;
         while (server_there && !paused_[stream] && bad_request_.empty() &&
                outstanding() < options_.prefetch) {
+          // Read under the lock on every pass: a Reconfigure() during the last write changed it.
+          const SampleSpec spec = specs_[stream];
           dds::SampleRequest req{};
           req.request_id = next_request_id_++;
           dds::SetString(req.table, spec.table);
