@@ -9,6 +9,7 @@ add_subdirectory(pofd)
 apprentice_library(apprentice_learner
   SOURCES
     sample_client.cc
+    sharded_sample_client.cc
     learner_stats.cc
     ddpgfd/settings.cc
     ddpgfd/targets.cc
@@ -18,6 +19,6 @@ apprentice_library(apprentice_learner
     learner_loop.cc
     algorithms.cc
     learner.cc
-  DEPS apprentice_learner_common apprentice_learner_pofd apprentice_replay_data apprentice_shaping apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
+  DEPS apprentice_learner_common apprentice_learner_pofd apprentice_replay_data apprentice_replay_shards apprentice_shaping apprentice_policy apprentice_envs apprentice_nets apprentice_runtime apprentice_dds
        Threads::Threads)
 apprentice_executable(apprentice-learner SOURCES main.cc DEPS apprentice_learner CLI11::CLI11)
