@@ -7,7 +7,7 @@ string(REGEX REPLACE "<!--.*-->" "" APPRENTICE_LOOPBACK_XML "${APPRENTICE_LOOPBA
 configure_file(loopback_profile.h.in ${PROJECT_BINARY_DIR}/generated/core/dds/loopback_profile.h @ONLY)
 
 apprentice_library(apprentice_dds
-  SOURCES participant.cc qos.cc node.cc validation.cc security.cc
+  SOURCES participant.cc qos.cc node.cc validation.cc security.cc heap_retention.cc
   DEPS apprentice_proto apprentice_replay_data apprentice_common)
 target_include_directories(apprentice_dds PRIVATE ${PROJECT_BINARY_DIR}/generated)
 

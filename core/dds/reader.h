@@ -17,10 +17,25 @@
 //  - Listen()/ListenValid(): on_sample runs on Cyclone's receive thread as data arrives (a
 //    DATA_AVAILABLE listener that takes everything available in batches of max_take, as
 //    ddsperf's default "sub listener" mode does): no hand-off, for high-rate streams.
+//
+// Coalesced wake-ups (on by default for bulk topics, i.e. trajectory chunks; see
+// CoalesceWakeups): a consumer that must take on its own thread (the replay server, whose rate
+// limiter blocks while it inserts) and keeps up with the stream empties the reader at every
+// wake-up, so Cyclone wakes it for every sample: a futex wake on the receive thread, a futex
+// wait and a context switch here, ~1.7 syscalls and ~0.9 context switches per 4 KiB chunk
+// (perf stat, scripts/bench/dds.sh), more than the rest of the sample's cost. Cyclone signals a
+// waitset only when the read condition turns from untriggered to triggered, so once woken this
+// reader sleeps for the time the recent arrival rate needs to bring a quarter of its resource
+// limit (at most 1 ms), then returns: one futex and one timer wake-up per batch instead of per
+// sample, the same on any CPU. It only sleeps when that gathers at least two samples, so a slow
+// stream is delivered as before; the price is that latency, bounded by 1 ms. Batches freed on
+// this thread made glibc trim and regrow the receive thread's arena; such a reader makes the
+// process keep freed memory instead (core/dds/heap_retention.h).
 #pragma once
 
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -29,9 +44,11 @@
 #include <mutex>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/dds/dds_error.h"
+#include "core/dds/heap_retention.h"
 #include "core/dds/node.h"
 #include "core/dds/topics.h"
 #include "core/dds/validation.h"
@@ -76,6 +93,8 @@ class Reader {
                   TopicKind kind = TopicTraits<T>::kKind, const QosOptions& options = {},
                   size_t max_take = 64)
       : topic_name_(topic_name),
+        coalesce_(TopicTraits<T>::kBulk),
+        coalesce_target_(std::clamp(options.stream_max_samples / 4, 1, 64)),
         slots_(TopicTraits<T>::Descriptor(), sizeof(T), max_take),
         peek_slots_(TopicTraits<T>::Descriptor(), sizeof(T), max_take),
         listen_slots_(TopicTraits<T>::Descriptor(), sizeof(T), max_take) {
@@ -90,6 +109,7 @@ class Reader {
     guard_ = CheckDds(dds_create_guardcondition(node.participant(bulk)), "guard condition");
     CheckDds(dds_waitset_attach(waitset_, condition_, 0), "attaching read condition");
     CheckDds(dds_waitset_attach(waitset_, guard_, 1), "attaching guard condition");
+    if (coalesce_) RetainFreedHeap();  // batches freed here: core/dds/heap_retention.h
   }
   ~Reader() {
     StopListening();
@@ -102,21 +122,41 @@ class Reader {
   Reader& operator=(const Reader&) = delete;
 
   // True when samples are available; false after the timeout, a Wake() or once Close() was called.
+  // With coalesced wake-ups (see the top of this file), a wait that blocked may sleep up to 1 ms
+  // after the first sample arrived before it returns.
   bool Wait(std::chrono::milliseconds timeout) {
     if (closed_) return false;
-    dds_attach_t triggered[2];
-    const dds_return_t n =
-        CheckDds(dds_waitset_wait(waitset_, triggered, 2, DDS_MSECS(timeout.count())),
-                 std::string("waiting on ") + topic_name_);
-    bool data = false;
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (triggered[i] == 0) data = true;
-      if (triggered[i] == 1 && !closed_) {
-        bool woken = false;
-        dds_take_guardcondition(guard_, &woken);  // a Wake() is consumed by the wait it ended
-      }
+    bool woken = false;
+    if (!coalesce_) return WaitOnce(DDS_MSECS(timeout.count()), &woken);
+    // Samples left from the last take: no wake-up to coalesce.
+    if (WaitOnce(0, &woken)) return true;
+    if (woken || closed_ || !WaitOnce(DDS_MSECS(timeout.count()), &woken)) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (last_wake_ != std::chrono::steady_clock::time_point{}) {
+      const double interval = std::chrono::duration<double>(now - last_wake_).count();
+      const double rate = static_cast<double>(taken_since_wake_) / std::max(interval, 1e-6);
+      arrival_rate_ = arrival_rate_ == 0 ? rate : 0.5 * arrival_rate_ + 0.5 * rate;
     }
-    return data && !closed_;
+    last_wake_ = now;
+    taken_since_wake_ = 0;
+    // A reader that filled up (Cyclone rejected a sample: its receive thread then retries that
+    // delivery, and the stream crawls) must not linger: writers may have more in flight than it
+    // holds. It takes at once for the next second.
+    dds_sample_rejected_status_t rejected{};
+    if (dds_get_sample_rejected_status(handle_, &rejected) == DDS_RETCODE_OK &&
+        rejected.total_count_change > 0)
+      no_linger_until_ = now + std::chrono::seconds(1);
+    const double linger = std::min(coalesce_target_ / std::max(arrival_rate_, 1.0), 1e-3);
+    if (now >= no_linger_until_ && arrival_rate_ * linger >= 2)
+      std::this_thread::sleep_for(std::chrono::duration<double>(linger));
+    return !closed_;
+  }
+
+  // Whether Wait() coalesces wake-ups (see the top of this file); on for bulk topics. Call
+  // before the first Wait().
+  void CoalesceWakeups(bool on) {
+    coalesce_ = on;
+    if (on) RetainFreedHeap();
   }
 
   // Ends a Wait() early from any thread (it returns false unless data came too), so a loop that
@@ -145,6 +185,7 @@ class Reader {
     const dds_return_t n =
         CheckDds(dds_take(handle_, slots_.samples(), slots_.infos(), slots_.size(), slots_.size()),
                  std::string("taking from ") + topic_name_);
+    taken_since_wake_ += static_cast<uint64_t>(n);
     size_t delivered = 0;
     for (dds_return_t i = 0; i < n; ++i) {
       if (!slots_.infos()[i].valid_data) continue;
@@ -273,6 +314,22 @@ class Reader {
  private:
   static void OnDataAvailable(dds_entity_t, void* arg) { static_cast<Reader*>(arg)->Drain(); }
 
+  // One waitset wait: true when the read condition triggered (and Close() was not called);
+  // *woken when it consumed a Wake().
+  bool WaitOnce(dds_duration_t timeout, bool* woken) {
+    dds_attach_t triggered[2];
+    const dds_return_t n = CheckDds(dds_waitset_wait(waitset_, triggered, 2, timeout),
+                                    std::string("waiting on ") + topic_name_);
+    bool data = false;
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (triggered[i] == 0) data = true;
+      if (triggered[i] == 1 && !closed_) {
+        dds_take_guardcondition(guard_, woken);  // a Wake() is consumed by the wait it ended
+      }
+    }
+    return data && !closed_;
+  }
+
   // Takes until nothing is left: a DATA_AVAILABLE listener is not called again for samples
   // that were already there, so stopping early could leave some waiting for the next arrival.
   void Drain() {
@@ -300,6 +357,14 @@ class Reader {
   dds_entity_t waitset_ = 0;
   dds_entity_t condition_ = 0;
   dds_entity_t guard_ = 0;
+  // Coalesced wake-ups: the samples a quarter of the resource limit holds (at most 64), the time
+  // of the last wake-up, what was taken since, and the arrival rate (samples/s) estimated so.
+  bool coalesce_;
+  double coalesce_target_;
+  std::chrono::steady_clock::time_point last_wake_{};
+  uint64_t taken_since_wake_ = 0;
+  double arrival_rate_ = 0;
+  std::chrono::steady_clock::time_point no_linger_until_{};
   detail::SampleSlots slots_;       // Take()
   std::vector<Taken> batch_;        // TakeValidBatch(): into slots_
   detail::SampleSlots peek_slots_;  // ReadNew()

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "core/common/error.h"
 #include "core/dds/node.h"
@@ -106,6 +107,40 @@ TEST(DdsWrappersTest, WakeEndsOneWaitAndIsConsumed) {
   while (!got && std::chrono::steady_clock::now() < deadline) got = reader.Wait(1s);
   EXPECT_TRUE(got);
   EXPECT_EQ(reader.Take([](const Control&) {}), 1u);
+}
+
+// A bulk-topic reader coalesces wake-ups (core/dds/reader.h): it may linger after a wake-up,
+// but a stream written faster than it takes still arrives whole and in order, and a Wake() given
+// before the wait still ends it (the lingering path checks for samples first).
+TEST(DdsWrappersTest, CoalescingReaderDeliversAStreamWholeAndStillWakes) {
+  Node node({0, testing::UniqueRunId("coalesce"), "actor-0"});
+  Reader<TrajectoryChunk> reader(node, TopicTraits<TrajectoryChunk>::kName,
+                                 TopicTraits<TrajectoryChunk>::kKind, {}, 8);
+  reader.Wake();
+  auto woken = std::async(std::launch::async, [&] { return reader.Wait(30s); });
+  ASSERT_EQ(woken.wait_for(10s), std::future_status::ready) << "a Wake() given first was lost";
+  EXPECT_FALSE(woken.get());
+
+  Writer<TrajectoryChunk> writer(node);
+  ASSERT_TRUE(writer.WaitForReaders(1, 5s));
+  constexpr int kChunks = 400;
+  auto written = std::async(std::launch::async, [&] {
+    testing::ChunkBuilder b;
+    int ok = 0;
+    for (int i = 0; i < kChunks; ++i)
+      ok += writer.Write(b.Build(static_cast<float>(i))) == WriteResult::kOk;
+    return ok;
+  });
+  std::vector<uint64_t> seqs;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (seqs.size() < static_cast<size_t>(kChunks) &&
+         std::chrono::steady_clock::now() < deadline) {
+    if (reader.Wait(100ms))
+      reader.Take([&](const TrajectoryChunk& c) { seqs.push_back(c.header.seq); });
+  }
+  ASSERT_EQ(written.get(), kChunks);
+  ASSERT_EQ(seqs.size(), static_cast<size_t>(kChunks));
+  for (int i = 0; i < kChunks; ++i) EXPECT_EQ(seqs[i], static_cast<uint64_t>(i + 1));
 }
 
 TEST(DdsWrappersTest, RunsAreIsolatedByPartition) {
