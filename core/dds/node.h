@@ -10,13 +10,13 @@
 // therefore uses domains D and D + 1.
 #pragma once
 
+#include <dds/dds.h>
+
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
-
-#include <dds/dds.h>
 
 #include "core/dds/participant.h"
 
@@ -39,7 +39,17 @@ inline constexpr uint32_t kMaxDomainId = 231;
 // ~0.9 of it), delivery queue 16. Heartbeats every 5 ms (Cyclone: 100 ms) while data is
 // unacknowledged: an actor stops stepping while actor.publish_backlog chunks are unacknowledged,
 // and readers acknowledge only in answer to a heartbeat; at 100 ms a Hopper actor made ~740 env
-// steps/s instead of ~6500. APPRENTICE_BULK_DDS_CONFIG replaces this text (e.g. for a LAN).
+// steps/s instead of ~6500.
+// What 128 kB costs, and why it stays: a writer that reaches WhcHigh blocks until its readers
+// acknowledged all but WhcLow (1 kB), so a stream that never pauses (scripts/bench/dds.sh) stops
+// and restarts every ~30 chunks: 0.51 instead of 0.39 syscalls and ~0.2 instead of ~0.06 context
+// switches per 4 KiB chunk on each side (perf stat), and slower CPUs, whose acknowledgement round
+// trip is longer, lose more. Cyclone's 500 kB avoids that, but lets one writer that does not
+// count its chunks in flight (the replay benchmark's publishers, test peers) put ~120 chunks
+// before the replay server's 32-chunk reader; a full reader makes Cyclone's receive thread retry
+// the delivery, and the stream then crawled at 3-9k chunks/s (vs 50-110k) on a waitset reader.
+// The actor itself stops at actor.publish_backlog (16) chunks in flight either way.
+// APPRENTICE_BULK_DDS_CONFIG replaces this text (e.g. for a LAN).
 inline constexpr const char* kDefaultBulkDomainConfig =
     "<Internal><DeliveryQueueMaxSamples>16</DeliveryQueueMaxSamples>"
     "<Watermarks><WhcHigh>128kB</WhcHigh></Watermarks>"
