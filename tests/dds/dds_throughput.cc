@@ -1,6 +1,8 @@
 // Throughput between two processes over DDS, for scripts/bench/dds.sh:
 //   dds_throughput pub  --run R --kind chunk|weights --seconds S
 //   dds_throughput sub  --run R --kind chunk|weights --seconds S
+//   dds_throughput settings: joins both of a run's domains and prints the bulk domain's Cyclone
+//     settings (what bench.sh reports; Cyclone's own "config" trace lists all it uses)
 // The subscriber counts what it receives per one-second interval from its first sample on and
 // prints one line "msgs_per_s=... mb_per_s=... intervals=... total_msgs_per_s=... count=...":
 // the rates are the median of the per-second rates with the first and last interval dropped,
@@ -8,7 +10,8 @@
 // total_msgs_per_s is the plain average from first to last sample, for reference. Both use the
 // reliable keep-all stream QoS (as ddsperf -k all). As ddsperf by default, the chunk publisher
 // uses write batching (--no-batch: without) and the subscriber takes on Cyclone's receive thread
-// with Reader::Listen (--waitset: Wait/Take on its own thread).
+// with Reader::Listen (--waitset: Wait/Take on its own thread, with the reader's coalesced
+// wake-ups as a bulk topic; --max-take: samples per take, as the replay server's 8).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -89,8 +92,8 @@ double Median(std::vector<double> v) {
 
 template <typename T>
 int Subscribe(Node& node, const char* topic, double seconds, size_t (*bytes)(const T&),
-              const QosOptions& qos, bool listen) {
-  Reader<T> r(node, topic, TopicKind::kStream, qos, 256);
+              const QosOptions& qos, bool listen, size_t max_take) {
+  Reader<T> r(node, topic, TopicKind::kStream, qos, max_take);
   const auto stop = Clock::now() + std::chrono::duration<double>(seconds + 10);
   // Written by whichever thread receives (Cyclone's in listener mode), read by this one.
   std::atomic<uint64_t> count{0}, total_bytes{0};
@@ -158,7 +161,10 @@ int Subscribe(Node& node, const char* topic, double seconds, size_t (*bytes)(con
   std::string per_second;
   for (double k : rates)
     per_second += (per_second.empty() ? "" : ",") + std::to_string(static_cast<long>(k));
-  std::fprintf(stderr, "sub: per-second rates %s\n", per_second.c_str());
+  dds_sample_rejected_status_t rejected{};
+  dds_get_sample_rejected_status(r.handle(), &rejected);
+  std::fprintf(stderr, "sub: per-second rates %s; samples rejected by a full reader %d\n",
+               per_second.c_str(), static_cast<int>(rejected.total_count));
   if (rates.size() >= 3) {
     rates = std::vector<double>(rates.begin() + 1, rates.end() - 1);
     mb_rates = std::vector<double>(mb_rates.begin() + 1, mb_rates.end() - 1);
@@ -178,7 +184,9 @@ int main(int argc, char** argv) {
   CLI::App app{"DDS throughput between two processes (see scripts/bench/dds.sh)"};
   std::string role, run = "bench-dds", kind = "chunk";
   double seconds = 5;
-  app.add_option("role", role, "pub or sub")->required()->check(CLI::IsMember({"pub", "sub"}));
+  app.add_option("role", role, "pub, sub or settings")
+      ->required()
+      ->check(CLI::IsMember({"pub", "sub", "settings"}));
   app.add_option("--run", run, "run id (DDS partition)");
   app.add_option("--kind", kind, "chunk (~4 KiB) or weights (~300 KiB)")
       ->check(CLI::IsMember({"chunk", "weights"}));
@@ -196,13 +204,23 @@ int main(int argc, char** argv) {
   app.add_flag("--listen,!--waitset", listen,
                "subscriber takes on Cyclone's receive thread, as ddsperf (default), or waits on "
                "a waitset in its own thread");
+  size_t max_take = 256;
+  app.add_option("--max-take", max_take, "subscriber: samples per take")
+      ->check(CLI::Range(size_t{1}, size_t{4096}));
   CLI11_PARSE(app, argc, argv);
   try {
     Node node({0, run, role});
+    if (role == "settings") {
+      node.participant(/*bulk=*/true);
+      std::printf("bulk_domain_config=%s\n", BulkDomainConfig().c_str());
+      return 0;
+    }
     if (role == "pub") return Publish(node, kind, seconds, qos, batch, flush_every);
     if (kind == "chunk")
-      return Subscribe<TrajectoryChunk>(node, ChunkTopic(), seconds, ChunkBytes, qos, listen);
-    return Subscribe<PolicyWeights>(node, WeightsTopic(), seconds, WeightsBytes, qos, listen);
+      return Subscribe<TrajectoryChunk>(node, ChunkTopic(), seconds, ChunkBytes, qos, listen,
+                                        max_take);
+    return Subscribe<PolicyWeights>(node, WeightsTopic(), seconds, WeightsBytes, qos, listen,
+                                    max_take);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_throughput: %s\n", e.what());
     return 1;
