@@ -21,9 +21,10 @@
 // Coalesced wake-ups (on by default for bulk topics, i.e. trajectory chunks; see
 // CoalesceWakeups): a consumer that must take on its own thread (the replay server, whose rate
 // limiter blocks while it inserts) and keeps up with the stream empties the reader at every
-// wake-up, so Cyclone wakes it for every sample: a futex wake on the receive thread, a futex
-// wait and a context switch here, ~1.7 syscalls and ~0.9 context switches per 4 KiB chunk
-// (perf stat, scripts/bench/dds.sh), more than the rest of the sample's cost. Cyclone signals a
+// wake-up, so Cyclone wakes it for nearly every sample: a futex wake on the receive thread, a
+// futex wait and a context switch here, 1-1.7 syscalls and 0.4-0.9 context switches per 4 KiB
+// chunk (perf stat on scripts/bench/dds.sh's subscriber), against 0.45 and 0.15 when taking on
+// the receive thread. Cyclone signals a
 // waitset only when the read condition turns from untriggered to triggered, so once woken this
 // reader sleeps for the time the recent arrival rate needs to bring a quarter of its resource
 // limit (at most 1 ms), then returns: one futex and one timer wake-up per batch instead of per
