@@ -68,7 +68,9 @@ void ExpectConsistent(const TableState& s) {
     const uint64_t key = st.oldest_key + i;
     ASSERT_EQ(st.rewards[i], static_cast<float>(key)) << "row " << i;
     const float w = s.weights[i];
-    if (w != 1.0f) ASSERT_FLOAT_EQ(w, PriorityOf(key)) << "key " << key;
+    if (w != 1.0f) {
+      ASSERT_FLOAT_EQ(w, PriorityOf(key)) << "key " << key;
+    }
   }
 }
 
