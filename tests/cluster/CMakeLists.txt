@@ -1,12 +1,15 @@
 # Whole-cluster tests that drive the real processes.
 add_test(NAME multihost_netns_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_netns_test.sh ${PROJECT_BINARY_DIR}/bin)
-set_tests_properties(multihost_netns_test PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS integration)
+# Whole clusters (three hosts' worth of processes here) with timing-sensitive checks: each runs
+# alone, as fault_test and the others marked RUN_SERIAL do.
+set_tests_properties(multihost_netns_test PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS integration
+  RUN_SERIAL TRUE)
 add_test(NAME reproduce_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(reproduce_test PROPERTIES TIMEOUT 300 LABELS integration
+set_tests_properties(reproduce_test PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 add_test(NAME launcher_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launcher_test.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(launcher_test PROPERTIES TIMEOUT 300 LABELS integration
+set_tests_properties(launcher_test PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 add_test(NAME process_cli_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/process_cli_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})

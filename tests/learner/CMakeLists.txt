@@ -51,3 +51,6 @@ target_compile_definitions(learner_replay_stall_test PRIVATE
   APPRENTICE_ACTOR_BIN="$<TARGET_FILE:apprentice-actor>"
   APPRENTICE_REPLAY_BIN="$<TARGET_FILE:apprentice-replay-server>")
 add_dependencies(learner_replay_stall_test apprentice-actor apprentice-replay-server)
+# A replay server stopped past the DDS lease: the test reads lease expiry and acknowledgement
+# timing, so it runs alone.
+set_tests_properties(learner_replay_stall_test PROPERTIES RUN_SERIAL TRUE)
