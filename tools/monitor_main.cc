@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <thread>
@@ -160,7 +161,11 @@ int main(int argc, char** argv) {
                             std::chrono::duration<double>(period_s));
     int printed = 0;
     auto next_gap_warning = start;
-    while (!TerminationRequested()) {
+    // Started by the launcher: it also stops when the launcher is gone (kill -9), should the
+    // parent-death signal not arrive.
+    const char* parent_env = std::getenv("APPRENTICE_DIE_WITH_PARENT");
+    const long parent = parent_env != nullptr ? std::atol(parent_env) : 0;
+    while (!TerminationRequested() && !(parent > 0 && getppid() != static_cast<pid_t>(parent))) {
       collector.Poll();
       const auto now = std::chrono::steady_clock::now();
       const double wall = std::chrono::duration<double>(now - start).count();
@@ -189,6 +194,13 @@ int main(int argc, char** argv) {
     }
     collector.Poll();  // what arrived since the last reading reaches the record too
     if (recorder) recorder->Flush();
+    // Everything is written. Leaving the DDS domain can block for long on peers that vanished
+    // (a killed launcher's processes, with DDS Security on); the monitor holds nothing more, so
+    // it does not wait for that more than a few seconds.
+    std::thread([] {
+      std::this_thread::sleep_for(std::chrono::seconds(5));
+      std::_Exit(0);
+    }).detach();
     return 0;
   });
 }
