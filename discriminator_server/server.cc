@@ -88,7 +88,7 @@ class Server {
     ro.expected_act_dim = env_.act_dim;
     ro.task_name = settings_.task;
     demos::DemoDataset all = demos::ReadDataset(settings_.demos_path, ro);
-    return FirstEpisodes(all, settings_.demo_episodes);
+    return demos::FirstEpisodes(all, settings_.demo_episodes);
   }
 
   dds::ValidationLimits ChunkLimits() const {

@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
           static_cast<unsigned long long>(p.shared.budget_env_steps), p.shared.budget_wall_s);
       std::printf("budget.target.metric=%s\nbudget.target.value=%.17g\nbudget.target.rounds=%d\n",
                   p.shared.target_metric.c_str(), p.shared.target_value, p.shared.target_rounds);
+      std::printf("demos.path=%s\ndemos.episodes=%d\n", p.shared.demos_path.c_str(),
+                  p.shared.demo_episodes);
       return 0;
     }
     options.allow_fresh = common.allow_fresh;

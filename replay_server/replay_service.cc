@@ -128,6 +128,9 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
   c.demos_path =
       r.Get<std::string>("demos", config.Get<std::string>("demos.path", ""),
                          {"demonstrations to seed the tables with (default: demos.path)"});
+  c.demo_episodes = r.Get<int>(
+      "demo_episodes", config.Get<int>("demos.episodes", 0),
+      {"seed with only the first N episodes of the file (default: demos.episodes; 0: all)", 0});
   // Checkpoint: <run.dir>/checkpoints/replay.ckpt (run.dir defaults to runs/<run.name>);
   // replay.checkpoint.path overrides it, and an explicit "" turns checkpoints off.
   if (r.Has("checkpoint.path")) {
@@ -172,9 +175,10 @@ ReplayService::ReplayService(dds::Node& node, ReplayServiceConfig config)
     ro.expected_obs_dim = static_cast<int>(config_.obs_dim);
     ro.expected_act_dim = static_cast<int>(config_.act_dim);
     ro.task_name = config_.task;
-    demos = demos::ReadDataset(config_.demos_path, ro);
-    spdlog::info("loaded {} demonstration steps ({} episodes) from {}", demos.size(),
-                 demos.Episodes().size(), config_.demos_path);
+    const demos::DemoDataset all = demos::ReadDataset(config_.demos_path, ro);
+    demos = demos::FirstEpisodes(all, config_.demo_episodes);
+    spdlog::info("loaded {} demonstration steps ({} of the file's {} episodes) from {}",
+                 demos.size(), demos.Episodes().size(), all.Episodes().size(), config_.demos_path);
   }
   for (const TableOptions& o : config_.tables) {
     tables_.push_back(std::make_unique<Table>(o, have_demos ? &demos : nullptr));

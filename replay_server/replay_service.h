@@ -43,6 +43,7 @@ struct ReplayServiceConfig {
   uint32_t act_dim = 0;
   std::string task;                  // for messages only
   std::string demos_path;            // "" = no demonstrations
+  int demo_episodes = 0;             // seed with the file's first N episodes (0: all)
   std::vector<TableOptions> tables;  // "prioritized" and/or "uniform"
   std::chrono::milliseconds max_request_wait{1000};
   // Sample requests are served only for this sender id (dds.learner_id; "": anyone): without

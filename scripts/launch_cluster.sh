@@ -166,6 +166,7 @@ else
   unset APPRENTICE_DDS_SECURITY APPRENTICE_DDS_IDENTITY
 fi
 mv "$plan_log" "$run_dir/logs/plan.log"
+plan_log=$run_dir/logs/plan.log  # plan_value reads it at the end too
 common=(--config "$config" --set "run.name=$name" --set "run.dir=$run_dir")
 for o in "${overrides[@]}"; do common+=(--set "$o"); done
 # provenance.json: build (version, git commit), resolved config, this command line, host, CPU,
@@ -175,7 +176,7 @@ for o in "${overrides[@]}"; do common+=(--set "$o"); done
   >"$run_dir/logs/provenance.log" 2>&1 || {
   rc=$?; echo "launch_cluster.sh: cannot write $run_dir/provenance.json:" >&2; cat "$run_dir/logs/provenance.log" >&2; exit $rc; }
 
-declare -A pids roles logs
+declare -A pids roles logs exit_codes
 stopping=0
 start() {  # key role log command...
   local key=$1 role=$2 log=$3; shift 3
@@ -190,6 +191,9 @@ check_started() {  # key: fail the launch if the component died at start
   if ! alive "$1"; then
     wait "${pids[$1]}" 2>/dev/null
     local code=$?  # 2: its config, data or checkpoint is bad (e.g. --resume without a checkpoint)
+    # A learner with little to do (behaviour cloning for a few iterations) may already be done:
+    # the main loop reports it as finished.
+    if [ "$code" = 0 ] && [ "$1" = learner ]; then exit_codes[$1]=0; return; fi
     echo "launch_cluster.sh: the ${roles[$1]} failed to start; last lines of ${logs[$1]}:" >&2
     tail -n 15 "${logs[$1]}" >&2
     stop_all
@@ -222,7 +226,10 @@ trap 'interrupted=1' INT TERM
 # Whatever happens to this script, none of its processes outlive it.
 trap 'for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done' EXIT
 
-echo "apprentice: run '$name' ($algorithm) in $run_dir, $((actors_per_core * cores)) actors on $cores cores"
+# Behaviour cloning learns from the demonstrations alone: no actors (the evaluator still runs).
+num_actors=$((actors_per_core * cores))
+[ "$algorithm" = bc ] && num_actors=0
+echo "apprentice: run '$name' ($algorithm) in $run_dir, $num_actors actors on $cores cores"
 [ "$secure" = 1 ] && echo "apprentice: DDS Security on: identities, permissions and encryption from $APPRENTICE_DDS_SECURITY"
 # How each role starts; a supervised restart passes "--resume --allow-fresh" so it continues from
 # its own checkpoint (or starts fresh when it died before writing one).
@@ -263,7 +270,6 @@ fi
 start_role learner $(resume_flags learner)
 check_started learner 1
 start_role evaluator
-num_actors=$((actors_per_core * cores))
 start_actor() {  # index [--resume]: actor i runs on core i / actors_per_core
   local i=$1; shift
   # Its step counters outlive it (--counters); a restarted actor goes on from them (--resume).
@@ -343,8 +349,12 @@ while :; do
                  --record "$run_dir/stats.csv.$SECONDS"; continue ;;
     esac
     [ -n "${restart_at[$key]:-}" ] && continue  # already scheduled
-    wait "${pids[$key]}" 2>/dev/null
-    code=$?
+    if [ -n "${exit_codes[$key]:-}" ]; then
+      code=${exit_codes[$key]}  # collected at start (check_started)
+    else
+      wait "${pids[$key]}" 2>/dev/null
+      code=$?
+    fi
     cause="exit code $code"
     [ "$code" -gt 128 ] && cause="signal $(kill -l $((code - 128)) 2>/dev/null || echo $((code - 128)))"
     # A process that obeyed a stop command logs who sent it (without --secure, anyone on the
@@ -448,8 +458,19 @@ stop_all
 status=0
 [[ "$reason" == failed* ]] && status=1
 echo "RESULT launch run=$name algorithm=$algorithm eval_return=$(col eval_return) best_eval_return=$(best_eval) env_steps=$(col env_steps) trained_env_steps=$data_steps learner_updates=$(col learner_updates) wall_s=$((SECONDS - start_time)) restarts=$restarts status=$reason"
+# The demonstrations' level as lines: their mean dense return and, where success ends an episode
+# (insertion, MountainCar, Reacher), the share of them that succeeded.
+references=()
+demos_path=$(plan_value demos.path) demo_episodes=$(plan_value demos.episodes)
+if [ -n "$demos_path" ] && [ -f "$demos_path" ]; then
+  read -r demo_return demo_success < <("$BIN/apprentice-demos" info "$demos_path" 2>/dev/null | awk -v n="${demo_episodes:-0}" '
+    /^ *[0-9]+ +[0-9]+ +[a-z]+ +-?[0-9.]+ +-?[0-9.]+ *$/ { if (n > 0 && k >= n) next; k++; r += $4; if ($3 == "terminated" && $5 > 0) s++ }
+    END { if (k) printf "%.4g %.4g\n", r / k, s / k }') || true
+  [ -n "${demo_return:-}" ] && references+=(--reference "eval_return:demonstrations=$demo_return")
+  awk -v s="${demo_success:-0}" 'BEGIN { exit !(s > 0) }' && references+=(--reference "eval_success:demonstrations=$demo_success")
+fi
 if "$BIN/apprentice-monitor" plot --csv "$monitor_csv" --label "$name" --field eval_return --field train_return \
-    --field eval_success --out "$run_dir/curves.png" >>"$run_dir/logs/monitor.log" 2>&1; then
+    --field eval_success "${references[@]}" --out "$run_dir/curves.png" >>"$run_dir/logs/monitor.log" 2>&1; then
   echo "apprentice: curves in $run_dir/curves.png"
 else
   echo "apprentice: no curves drawn (see $run_dir/logs/monitor.log)"

@@ -23,13 +23,18 @@ declare -A CMD=(
   [peg-insertion]="script --task peg-insertion --episodes 5 --noise 0.1 --seed 1"
   [clip-insertion]="script --task clip-insertion --episodes 5 --noise 0.05 --seed 1"
   [inverted-pendulum-sparse2]="script --task inverted-pendulum-sparse2 --episodes 2 --noise 0.3 --truncate-steps 400 --seed 1"
+  [ddpgfd/peg-insertion]="script --task peg-insertion --episodes 5 --noise 0.1 --seed 1"
+  [ddpgfd/clip-insertion]="script --task clip-insertion --episodes 20 --noise 0.05 --seed 1"
+  [ddpgfd/peg-insertion-hard]="script --task peg-insertion-hard --episodes 5 --noise 0.1 --seed 1"
+  [ddpgfd/clip-insertion-hard]="script --task clip-insertion-hard --episodes 5 --noise 0.15 --seed 1"
   [hopper-sparse3]="record --config configs/hopper-ppo.yaml --task hopper-sparse3 --policy demos/experts/hopper-ppo.snap --episodes 3 --action-noise 0.1 --seed 1"
 )
 ORDER=(inverted-double-pendulum-sparse4 inverted-pendulum reacher-sparse1 cartpole-sparse2
-       mountaincar-sparse1 peg-insertion clip-insertion inverted-pendulum-sparse2 hopper-sparse3)
+       mountaincar-sparse1 peg-insertion clip-insertion inverted-pendulum-sparse2 hopper-sparse3
+       ddpgfd/peg-insertion ddpgfd/clip-insertion ddpgfd/peg-insertion-hard ddpgfd/clip-insertion-hard)
 TASKS=("$@")
 [[ ${#TASKS[@]} -gt 0 ]] || TASKS=("${ORDER[@]}")
-mkdir -p demos
+mkdir -p demos demos/ddpgfd
 for task in "${TASKS[@]}"; do
   [[ -n "${CMD[$task]:-}" ]] || { echo "make_demos.sh: no recipe for '$task'" >&2; exit 2; }
   echo "== $task"

@@ -1,6 +1,7 @@
 #include "core/demos/dataset.h"
 
 #include <cmath>
+#include <type_traits>
 
 #include "core/common/error.h"
 
@@ -15,8 +16,9 @@ namespace {
 void CheckLength(std::string_view source, std::string_view field, size_t got, size_t want,
                  std::string_view shape) {
   if (got != want) {
-    Fail(source, field, "has " + std::to_string(got) + " values, expected " +
-                            std::to_string(want) + " (" + std::string(shape) + ")");
+    Fail(source, field,
+         "has " + std::to_string(got) + " values, expected " + std::to_string(want) + " (" +
+             std::string(shape) + ")");
   }
 }
 
@@ -43,8 +45,9 @@ void CheckFinite(std::string_view source, std::string_view field, const std::vec
 void CheckFlags(std::string_view source, std::string_view field, const std::vector<uint8_t>& v) {
   for (size_t i = 0; i < v.size(); ++i) {
     if (v[i] > 1) {
-      Fail(source, field, "value " + std::to_string(v[i]) + " at row " + std::to_string(i) +
-                              " is not a flag (0 or 1)");
+      Fail(source, field,
+           "value " + std::to_string(v[i]) + " at row " + std::to_string(i) +
+               " is not a flag (0 or 1)");
     }
   }
 }
@@ -94,7 +97,8 @@ void Validate(const DemoDataset& d, std::string_view source) {
   CheckLength(source, "terminals", d.terminals.size(), n, "N");
   CheckLength(source, "timeouts", d.timeouts.size(), n, "N");
   CheckLength(source, "next_observations", d.next_observations.size(), n * od, "N x obs_dim");
-  if (!d.dense_rewards.empty()) CheckLength(source, "dense_rewards", d.dense_rewards.size(), n, "N");
+  if (!d.dense_rewards.empty())
+    CheckLength(source, "dense_rewards", d.dense_rewards.size(), n, "N");
   CheckFinite(source, "observations", d.observations, od, true);
   CheckFinite(source, "actions", d.actions, ad);
   CheckFinite(source, "rewards", d.rewards, 1, true);
@@ -105,6 +109,32 @@ void Validate(const DemoDataset& d, std::string_view source) {
   for (double r : d.episode_returns) {
     if (!std::isfinite(r)) Fail(source, "episode_returns", "non-finite return");
   }
+}
+
+DemoDataset FirstEpisodes(const DemoDataset& data, int episodes) {
+  const auto eps = data.Episodes();
+  if (episodes <= 0 || static_cast<size_t>(episodes) >= eps.size()) return data;
+  const size_t rows = eps[episodes - 1].end;
+  DemoDataset out;
+  out.task = data.task;
+  out.source = data.source;
+  out.obs_dim = data.obs_dim;
+  out.act_dim = data.act_dim;
+  auto take = [rows](const auto& v, size_t width) {
+    return std::remove_cvref_t<decltype(v)>(v.begin(),
+                                            v.begin() + static_cast<std::ptrdiff_t>(rows * width));
+  };
+  out.observations = take(data.observations, data.obs_dim);
+  out.actions = take(data.actions, data.act_dim);
+  out.rewards = take(data.rewards, 1);
+  if (!data.dense_rewards.empty()) out.dense_rewards = take(data.dense_rewards, 1);
+  out.terminals = take(data.terminals, 1);
+  out.timeouts = take(data.timeouts, 1);
+  out.next_observations = take(data.next_observations, data.obs_dim);
+  if (data.episode_returns.size() >= static_cast<size_t>(episodes))
+    out.episode_returns.assign(data.episode_returns.begin(),
+                               data.episode_returns.begin() + episodes);
+  return out;
 }
 
 }  // namespace apprentice::demos

@@ -27,8 +27,8 @@ struct Episode {
 // next_observations also within |x| <= 1e6, see dataset.cc). dense_rewards is either
 // empty (the file had none) or size() long.
 struct DemoDataset {
-  std::string task;       // e.g. "Hopper"; "" when the file did not say
-  std::string source;     // how the data was made ("scripted", "expert-ckpt-120k+noise0.1", ...)
+  std::string task;    // e.g. "Hopper"; "" when the file did not say
+  std::string source;  // how the data was made ("scripted", "expert-ckpt-120k+noise0.1", ...)
   int obs_dim = 0;
   int act_dim = 0;
   std::vector<float> observations;       // size() × obs_dim
@@ -58,5 +58,9 @@ struct DemoDataset {
 // Throws Error(kDataFile, "<source>: field '<name>': ...") naming the first broken field.
 // source is the file name (or "<memory>" for data about to be written).
 void Validate(const DemoDataset& data, std::string_view source);
+
+// The first `episodes` episodes of data (all when episodes ≤ 0 or ≥ the count): a run's
+// demos.episodes, so one file serves studies of 1, 5 or 20 demonstrations.
+DemoDataset FirstEpisodes(const DemoDataset& data, int episodes);
 
 }  // namespace apprentice::demos

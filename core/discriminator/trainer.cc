@@ -11,32 +11,6 @@
 
 namespace apprentice::discriminator {
 
-demos::DemoDataset FirstEpisodes(const demos::DemoDataset& data, int episodes) {
-  const auto eps = data.Episodes();
-  if (episodes <= 0 || static_cast<size_t>(episodes) >= eps.size()) return data;
-  const size_t rows = eps[episodes - 1].end;
-  demos::DemoDataset out;
-  out.task = data.task;
-  out.source = data.source;
-  out.obs_dim = data.obs_dim;
-  out.act_dim = data.act_dim;
-  auto take = [rows](const auto& v, size_t width) {
-    return std::remove_cvref_t<decltype(v)>(v.begin(),
-                                            v.begin() + static_cast<std::ptrdiff_t>(rows * width));
-  };
-  out.observations = take(data.observations, data.obs_dim);
-  out.actions = take(data.actions, data.act_dim);
-  out.rewards = take(data.rewards, 1);
-  if (!data.dense_rewards.empty()) out.dense_rewards = take(data.dense_rewards, 1);
-  out.terminals = take(data.terminals, 1);
-  out.timeouts = take(data.timeouts, 1);
-  out.next_observations = take(data.next_observations, data.obs_dim);
-  if (data.episode_returns.size() >= static_cast<size_t>(episodes))
-    out.episode_returns.assign(data.episode_returns.begin(),
-                               data.episode_returns.begin() + episodes);
-  return out;
-}
-
 DiscriminatorTrainer::DiscriminatorTrainer(const DiscriminatorSettings& settings,
                                            const envs::EnvSpec& env,
                                            const demos::DemoDataset& expert)

@@ -78,7 +78,4 @@ class DiscriminatorTrainer {
   nets::RowVector d_logits_, d_expert_, d_agent_;
 };
 
-// The first `episodes` episodes of data (all when episodes ≤ 0 or ≥ the count).
-demos::DemoDataset FirstEpisodes(const demos::DemoDataset& data, int episodes);
-
 }  // namespace apprentice::discriminator

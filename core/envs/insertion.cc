@@ -12,10 +12,17 @@ const char* ModelName(InsertionEnv::Kind kind) {
   return kind == InsertionEnv::Kind::kPeg ? "peg_insertion" : "clip_insertion";
 }
 
-std::string TaskName(InsertionEnv::Kind kind, bool shaped) {
+std::string TaskName(InsertionEnv::Kind kind, bool shaped, InsertionEnv::Variant variant) {
   return std::string(kind == InsertionEnv::Kind::kPeg ? "peg-insertion" : "clip-insertion") +
-         (shaped ? "-shaped" : "");
+         (variant == InsertionEnv::Variant::kHard ? "-hard" : "") + (shaped ? "-shaped" : "");
 }
+
+// The start and target randomisation of each variant (insertion.h).
+struct Ranges {
+  double joint, goal, yaw;
+};
+constexpr Ranges kStandardRanges{0.02, 0.02, 0.0};
+constexpr Ranges kHardRanges{0.10, 0.06, 0.3};
 
 constexpr const char* kJointNames[InsertionEnv::kJoints] = {"j1", "j2", "j3", "j4",
                                                             "j5", "j6", "j7"};
@@ -25,21 +32,33 @@ double Axis(const double* xmat, int c, int row) { return xmat[3 * row + c]; }
 
 }  // namespace
 
-InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config)
-    : InsertionEnv(kind, shaped, config, LoadTaskModel(ModelName(kind), config)) {}
+InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config, Variant variant)
+    : InsertionEnv(kind, shaped, config, LoadTaskModel(ModelName(kind), config), variant) {}
 
-InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedModel model)
-    : MujocoEnv(BoxSpec(TaskName(kind, shaped), 26, kJoints, -1, 1, 250), config, std::move(model),
-                10),
+InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedModel model,
+                           Variant variant)
+    : MujocoEnv(BoxSpec(TaskName(kind, shaped, variant), 26, kJoints, -1, 1, 250), config,
+                std::move(model), 10),
       kind_(kind),
       shaped_(shaped),
+      variant_(variant),
       tip_(lookup().Site("tool_tip")),
       goal_(lookup().Site("goal")),
-      tolerance_(config.Get<double>("success_tolerance", 0.01, {"insertion succeeds within this distance (m)", 0})),
-      max_step_(config.Get<double>("max_target_step", 0.03, {"largest end-effector target step per action (m)", 0})),
-      joint_noise_(config.Get<double>("joint_noise", 0.02, {"initial joint noise (rad)", 0})),
-      goal_noise_(config.Get<double>("goal_noise", 0.02, {"goal position noise (m)", 0})),
-      terminate_on_success_(config.Get<bool>("terminate_on_success", true, {"end the episode at success"})) {
+      tolerance_(config.Get<double>("success_tolerance", 0.01,
+                                    {"insertion succeeds within this distance (m)", 0})),
+      max_step_(config.Get<double>("max_target_step", 0.03,
+                                   {"largest end-effector target step per action (m)", 0})),
+      joint_noise_(config.Get<double>(
+          "joint_noise", (variant == Variant::kHard ? kHardRanges : kStandardRanges).joint,
+          {"initial joint noise: U(±this) rad on each joint (-hard tasks: 0.1)", 0})),
+      goal_noise_(config.Get<double>(
+          "goal_noise", (variant == Variant::kHard ? kHardRanges : kStandardRanges).goal,
+          {"fixture position noise: U(±this) m in x and y (-hard tasks: 0.06)", 0})),
+      goal_yaw_noise_(config.Get<double>(
+          "goal_yaw_noise", (variant == Variant::kHard ? kHardRanges : kStandardRanges).yaw,
+          {"fixture yaw noise: U(±this) rad about the vertical (-hard tasks: 0.3)", 0})),
+      terminate_on_success_(
+          config.Get<bool>("terminate_on_success", true, {"end the episode at success"})) {
   const mjModel* m = this->model();
   for (int i = 0; i < kJoints; ++i) {
     joints_[i] = lookup().Joint(kJointNames[i]);
@@ -62,7 +81,7 @@ InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedM
 }
 
 std::unique_ptr<Env> InsertionEnv::Clone() const {
-  return std::make_unique<InsertionEnv>(kind_, shaped_, config(), loaded_model());
+  return std::make_unique<InsertionEnv>(kind_, shaped_, config(), loaded_model(), variant_);
 }
 
 Pose InsertionEnv::EndEffectorPose() const {
@@ -135,6 +154,15 @@ void InsertionEnv::ResetState(Rng& rng) {
   }
   for (int k = 0; k < 2; ++k) {
     d->mocap_pos[3 * fixture_mocap_ + k] += rng.Uniform(-goal_noise_, goal_noise_);
+  }
+  if (goal_yaw_noise_ > 0) {
+    // Turn the fixture about the world vertical: q ← rot_z(yaw) ⊗ q.
+    const double half = 0.5 * rng.Uniform(-goal_yaw_noise_, goal_yaw_noise_);
+    const double turn[4] = {std::cos(half), 0, 0, std::sin(half)};
+    double* q = d->mocap_quat + 4 * fixture_mocap_;
+    double turned[4];
+    mju_mulQuat(turned, turn, q);
+    std::copy_n(turned, 4, q);
   }
   mj_forward(m, d);
 }

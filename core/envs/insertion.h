@@ -13,8 +13,14 @@
 // terminate_on_success is false. Sparse reward: 1 on a success step, else 0. Shaped reward
 // (reward of the -shaped tasks, dense_reward of all): −‖tip − goal‖ − 0.05·alignment error + 1
 // on success, where alignment error = 1 − z·z_goal (+ 1 − |x·x_goal| for the clip).
-// Reset: the "home" keyframe (tool down above the fixture) + U(±joint_noise = 0.02) on each
-// joint; the fixture (a mocap body) moves by U(±goal_noise = 0.02 m) in x and y. 250 steps.
+// Reset: the "home" keyframe (tool down above the fixture) + U(±joint_noise) on each joint; the
+// fixture (a mocap body) moves by U(±goal_noise) in x and y and turns by U(±goal_yaw_noise) about
+// the vertical. 250 steps. Two variants of each task span a range of exploration difficulty (the
+// DDPGfD paper's four insertion tasks):
+//   standard (peg-insertion, clip-insertion):        joint 0.02 rad, goal 0.02 m, yaw 0
+//   hard (peg-insertion-hard, clip-insertion-hard): joint 0.10 rad, goal 0.06 m, yaw 0.3 rad
+// The hard variants start the tool up to ~6 cm and several degrees further from a hole that can
+// sit anywhere in a 12 cm square; every range can be overridden (task.joint_noise, ...).
 // Needs joints j1..j7 driven by actuators 0..6 in that order, sites tool_tip and goal, and a
 // mocap body "fixture".
 #pragma once
@@ -37,11 +43,14 @@ struct Pose {
 class InsertionEnv final : public MujocoEnv {
  public:
   enum class Kind { kPeg, kClip };
+  enum class Variant { kStandard, kHard };
   static constexpr int kJoints = 7;
 
   // shaped selects the reward the learner sees (shaped or sparse); dense_reward is always shaped.
-  InsertionEnv(Kind kind, bool shaped, const Config& config = Config());
-  InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedModel model);
+  InsertionEnv(Kind kind, bool shaped, const Config& config = Config(),
+               Variant variant = Variant::kStandard);
+  InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedModel model,
+               Variant variant = Variant::kStandard);
   std::unique_ptr<Env> Clone() const override;
 
   Pose EndEffectorPose() const;
@@ -64,6 +73,7 @@ class InsertionEnv final : public MujocoEnv {
 
   Kind kind_;
   bool shaped_;
+  Variant variant_;
   std::array<JointRef, kJoints> joints_;
   int tip_;
   int goal_;
@@ -73,6 +83,7 @@ class InsertionEnv final : public MujocoEnv {
   double max_step_;
   double joint_noise_;
   double goal_noise_;
+  double goal_yaw_noise_;
   bool terminate_on_success_;
   std::array<double, kJoints> targets_{};
 };

@@ -1,7 +1,6 @@
 #include "core/envs/registry.h"
 
 #include <cmath>
-
 #include <string>
 #include <utility>
 
@@ -36,8 +35,11 @@ double TorsoX(const Env& env) {
 // TYPE3 over a planar walker, k from sparse_k.
 template <typename T>
 std::unique_ptr<Env> Progress(const Config& config, double default_k, const char* name) {
-  return std::make_unique<ProgressSparse>(std::make_unique<T>(config), TorsoX,
-                                          config.Get<double>("sparse_k", default_k, {"TYPE3: +1 each time the torso passes the next k-unit mark", 0}), name);
+  return std::make_unique<ProgressSparse>(
+      std::make_unique<T>(config), TorsoX,
+      config.Get<double>("sparse_k", default_k,
+                         {"TYPE3: +1 each time the torso passes the next k-unit mark", 0}),
+      name);
 }
 
 std::unique_ptr<Env> MountainCarSparse1(const Config& config) {
@@ -46,24 +48,35 @@ std::unique_ptr<Env> MountainCarSparse1(const Config& config) {
     const auto& car = static_cast<const MountainCar&>(env);
     return car.at_goal() ? 0.0 : car.goal_position() - car.position();
   };
-  return std::make_unique<GoalSparse>(std::make_unique<MountainCar>(config), distance,
-                                      config.Get<double>("sparse_threshold", 0.0, {"threshold of the sparse reward (TYPE1 distance, TYPE4 cos θ1)"}),
-                                      config.Get<int>("sparse_steps", 1, {"TYPE1/TYPE2: consecutive steps the condition must hold", 1}), "mountaincar-sparse1");
+  return std::make_unique<GoalSparse>(
+      std::make_unique<MountainCar>(config), distance,
+      config.Get<double>("sparse_threshold", 0.0,
+                         {"threshold of the sparse reward (TYPE1 distance, TYPE4 cos θ1)"}),
+      config.Get<int>("sparse_steps", 1,
+                      {"TYPE1/TYPE2: consecutive steps the condition must hold", 1}),
+      "mountaincar-sparse1");
 }
 
 std::unique_ptr<Env> ReacherSparse1(const Config& config) {
   Probe distance = [](const Env& env) {
     return static_cast<const Reacher&>(env).fingertip_distance();
   };
-  return std::make_unique<GoalSparse>(std::make_unique<Reacher>(config), distance,
-                                      config.Get<double>("sparse_threshold", 0.01, {"threshold of the sparse reward (TYPE1 distance, TYPE4 cos θ1)"}),
-                                      config.Get<int>("sparse_steps", 5, {"TYPE1/TYPE2: consecutive steps the condition must hold", 1}), "reacher-sparse1");
+  return std::make_unique<GoalSparse>(
+      std::make_unique<Reacher>(config), distance,
+      config.Get<double>("sparse_threshold", 0.01,
+                         {"threshold of the sparse reward (TYPE1 distance, TYPE4 cos θ1)"}),
+      config.Get<int>("sparse_steps", 5,
+                      {"TYPE1/TYPE2: consecutive steps the condition must hold", 1}),
+      "reacher-sparse1");
 }
 
 std::unique_ptr<Env> CartPoleSparse2(const Config& config) {
   Probe up = [](const Env& env) { return static_cast<const CartPole&>(env).pole_up() ? 1.0 : 0.0; };
-  return std::make_unique<StayUpSparse>(std::make_unique<CartPole>(config), up,
-                                        config.Get<int>("sparse_steps", 200, {"TYPE1/TYPE2: consecutive steps the condition must hold", 1}), "cartpole-sparse2");
+  return std::make_unique<StayUpSparse>(
+      std::make_unique<CartPole>(config), up,
+      config.Get<int>("sparse_steps", 200,
+                      {"TYPE1/TYPE2: consecutive steps the condition must hold", 1}),
+      "cartpole-sparse2");
 }
 
 // TYPE2 on InvertedPendulum: +1 once the pole has stayed within ±0.2 rad (where the task would
@@ -72,28 +85,37 @@ std::unique_ptr<Env> InvertedPendulumSparse2(const Config& config) {
   Probe up = [](const Env& env) {
     return std::abs(static_cast<const InvertedPendulum&>(env).pole_angle()) <= 0.2 ? 1.0 : 0.0;
   };
-  return std::make_unique<StayUpSparse>(std::make_unique<InvertedPendulum>(config), up,
-                                        config.Get<int>("sparse_steps", 200, {"TYPE1/TYPE2: consecutive steps the condition must hold", 1}), "inverted-pendulum-sparse2");
+  return std::make_unique<StayUpSparse>(
+      std::make_unique<InvertedPendulum>(config), up,
+      config.Get<int>("sparse_steps", 200,
+                      {"TYPE1/TYPE2: consecutive steps the condition must hold", 1}),
+      "inverted-pendulum-sparse2");
 }
 
 std::unique_ptr<Env> DoublePendulumSparse4(const Config& config) {
   Probe cos_theta1 = [](const Env& env) {
     return static_cast<const InvertedDoublePendulum&>(env).cos_first_angle();
   };
-  return std::make_unique<ThresholdSparse>(std::make_unique<InvertedDoublePendulum>(config),
-                                           cos_theta1, config.Get<double>("sparse_threshold", 0.89, {"threshold of the sparse reward (TYPE1 distance, TYPE4 cos θ1)"}),
-                                           "inverted-double-pendulum-sparse4");
+  return std::make_unique<ThresholdSparse>(
+      std::make_unique<InvertedDoublePendulum>(config), cos_theta1,
+      config.Get<double>("sparse_threshold", 0.89,
+                         {"threshold of the sparse reward (TYPE1 distance, TYPE4 cos θ1)"}),
+      "inverted-double-pendulum-sparse4");
 }
 
 std::unique_ptr<Env> HumanoidSparse3(const Config& config) {
   Probe x = [](const Env& env) { return static_cast<const Humanoid&>(env).torso_x(); };
-  return std::make_unique<ProgressSparse>(std::make_unique<Humanoid>(config), x,
-                                          config.Get<double>("sparse_k", 1.0, {"TYPE3: +1 each time the torso passes the next k-unit mark", 0}), "humanoid-sparse3");
+  return std::make_unique<ProgressSparse>(
+      std::make_unique<Humanoid>(config), x,
+      config.Get<double>("sparse_k", 1.0,
+                         {"TYPE3: +1 each time the torso passes the next k-unit mark", 0}),
+      "humanoid-sparse3");
 }
 
-template <InsertionEnv::Kind kind, bool shaped>
+template <InsertionEnv::Kind kind, bool shaped,
+          InsertionEnv::Variant variant = InsertionEnv::Variant::kStandard>
 std::unique_ptr<Env> Insertion(const Config& config) {
-  return std::make_unique<InsertionEnv>(kind, shaped, config);
+  return std::make_unique<InsertionEnv>(kind, shaped, config, variant);
 }
 
 }  // namespace
@@ -146,6 +168,14 @@ std::span<const TaskEntry> Tasks() {
        Insertion<InsertionEnv::Kind::kClip, false>},
       {"clip-insertion-shaped", "7-DoF arm clip insertion, shaped reward",
        Insertion<InsertionEnv::Kind::kClip, true>},
+      {"peg-insertion-hard", "peg-in-hole, wider start and hole randomisation, +1 on insertion",
+       Insertion<InsertionEnv::Kind::kPeg, false, InsertionEnv::Variant::kHard>},
+      {"peg-insertion-hard-shaped", "peg-in-hole, wider randomisation, shaped reward",
+       Insertion<InsertionEnv::Kind::kPeg, true, InsertionEnv::Variant::kHard>},
+      {"clip-insertion-hard", "clip insertion, wider start and slot randomisation, +1 on insertion",
+       Insertion<InsertionEnv::Kind::kClip, false, InsertionEnv::Variant::kHard>},
+      {"clip-insertion-hard-shaped", "clip insertion, wider randomisation, shaped reward",
+       Insertion<InsertionEnv::Kind::kClip, true, InsertionEnv::Variant::kHard>},
   };
   return kTasks;
 }

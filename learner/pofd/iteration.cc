@@ -25,8 +25,7 @@ demos::DemoDataset LoadRunDemos(const Config& config, const envs::EnvSpec& spec)
   ro.expected_act_dim = spec.act_dim;
   ro.task_name = spec.name;
   const std::string path = config.Get<std::string>("demos.path");
-  return discriminator::FirstEpisodes(demos::ReadDataset(path, ro),
-                                      config.Get<int>("demos.episodes", 0));
+  return demos::FirstEpisodes(demos::ReadDataset(path, ro), config.Get<int>("demos.episodes", 0));
 }
 
 namespace {

@@ -7,7 +7,9 @@ results/STUDY/README.md (one table per task) and results/STUDY/TASK.png (curves:
 
 Final = the mean of a run's last 5 evaluations; the table gives its mean ± std over seeds (sample
 std). "First reaches X" is the first evaluation at or above X, as the median env steps over the
-seeds that got there, with how many did.
+seeds that got there, with how many did; on tasks with a success rate, the same for 90 % success,
+with the median wall-clock seconds of the launch to get there. A supervised imitator (a row that
+never acts in the environment) has no curve: its final level is drawn as a line.
 """
 import argparse
 import csv
@@ -20,6 +22,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 FINAL_EVALUATIONS = 5
+SUCCESS_TARGET = 0.9
 
 
 def read_run(path):
@@ -33,10 +36,10 @@ def final_of(rows, field):
     return sum(tail) / len(tail) if tail else math.nan
 
 
-def first_reach(rows, field, level):
+def first_reach(rows, field, level, at="env_steps"):
     for r in rows:
         if r[field] >= level:
-            return r["env_steps"]
+            return r[at]
     return None
 
 
@@ -49,11 +52,14 @@ def mean_std(values):
     return f"{statistics.mean(values):.2f} ± {statistics.stdev(values):.2f}"
 
 
-def reach_text(steps, n):
+def reach_text(steps, n, wall=None):
     got = [s for s in steps if s is not None]
     if not got:
         return f"never (0/{n})"
-    return f"{statistics.median(got):,.0f} ({len(got)}/{n})"
+    text = f"{statistics.median(got):,.0f}"
+    if wall is not None:
+        text += f", {statistics.median([w for w in wall if w is not None]):,.0f} s"
+    return f"{text} ({len(got)}/{n})"
 
 
 def read_reference(out):
@@ -71,20 +77,25 @@ def read_reference(out):
     return ref
 
 
-def demo_return(demos, episodes):
-    """Mean dense return of the first `episodes` episodes (0: all) of a demonstration file, from
-    apprentice-demos info; None when it cannot be read."""
+def demo_levels(demos, episodes):
+    """(mean dense return, success rate) of the first `episodes` episodes (0: all) of a
+    demonstration file, from apprentice-demos info; (None, None) when it cannot be read. An
+    episode succeeded when it terminated with a positive sparse return (the tasks whose success
+    ends the episode: insertion, MountainCar, Reacher)."""
     if demos == "-":
-        return None
+        return None, None
     info = subprocess.run([str(ROOT / "build/bin/apprentice-demos"), "info", str(ROOT / demos)],
                           capture_output=True, text=True, check=False)
-    returns = [float(m.group(1)) for m in
-               re.finditer(r"^\s*\d+\s+\d+\s+\w+\s+(-?[\d.]+)\s+-?[\d.]+\s*$", info.stdout, re.M)]
-    if not returns:
-        return None
+    episodes_found = [(m.group(1), float(m.group(2)), float(m.group(3))) for m in
+                      re.finditer(r"^\s*\d+\s+\d+\s+(\w+)\s+(-?[\d.]+)\s+(-?[\d.]+)\s*$",
+                                  info.stdout, re.M)]
+    if not episodes_found:
+        return None, None
     if episodes > 0:
-        returns = returns[:episodes]
-    return sum(returns) / len(returns)
+        episodes_found = episodes_found[:episodes]
+    n = len(episodes_found)
+    success = sum(1 for end, _, sparse in episodes_found if end == "terminated" and sparse > 0)
+    return sum(r for _, r, _ in episodes_found) / n, success / n
 
 
 def plot(task, runs, out, references, fields):
@@ -95,8 +106,9 @@ def plot(task, runs, out, references, fields):
         args += ["--csv", str(path), "--label", method]
     for f in fields:
         args += ["--field", f]
-    for name, value in references:
-        args += ["--reference", f"eval_return:{name}={value}"]
+    for field, name, value in references:
+        if field in fields:
+            args += ["--reference", f"{field}:{name}={value:.4g}"]
     done = subprocess.run(args, capture_output=True, text=True, check=False)
     if done.returncode != 0:
         print(f"report: no curves for {task}: {done.stderr.strip()}", file=sys.stderr)
@@ -104,11 +116,11 @@ def plot(task, runs, out, references, fields):
     return True
 
 
-def summary(out, protocol_rows):
-    """(task, method) -> (final mean, final std, runs) of the final dense return over seeds."""
+def summary(out, protocol_rows, field="eval_return"):
+    """(task, method) -> (final mean, final std, runs) of the final `field` over seeds."""
     result = {}
     for r in protocol_rows:
-        finals = [final_of(x, "eval_return") for x in
+        finals = [final_of(x, field) for x in
                   (read_run(p) for p in (Path(out) / r["task"]).glob(f"{r['method']}-s*.csv")) if x]
         if finals:
             std = statistics.stdev(finals) if len(finals) > 1 else 0.0
@@ -134,11 +146,20 @@ def write_report(study, out, protocol_rows):
         rows = [r for r in protocol_rows if r["task"] == task]
         ref = reference.get(task, {})
         with_demos = [r for r in rows if r["demos"] != "-"] or rows
-        demo = demo_return(with_demos[0]["demos"], with_demos[0]["demo_episodes"])
+        demo, demo_success = demo_levels(with_demos[0]["demos"], with_demos[0]["demo_episodes"])
         lines += [f"## {task}", ""]
+        runs_of = {}
+        for r in rows:
+            paths = sorted((out / task).glob(f"{r['method']}-s*.csv"),
+                           key=lambda p: int(re.search(r"-s(\d+)\.csv$", p.name).group(1)))
+            runs_of[r["method"]] = [(p, x) for p, x in ((p, read_run(p)) for p in paths) if x]
+        has_success = any(x["eval_success"] > 0 for runs in runs_of.values()
+                          for _, run in runs for x in run)
         facts = []
         if demo is not None:
-            facts.append(f"demonstration here: {demo:.2f} (`{with_demos[0]['demos']}`, "
+            facts.append(f"demonstration here: {demo:.2f}"
+                         + (f", success {demo_success:.2f}" if has_success else "")
+                         + f" (`{with_demos[0]['demos']}`, "
                          f"{with_demos[0]['demo_episodes'] or 'all'} episode(s))")
         for key, label in (("demonstration", "paper's demonstration"), ("expert", "paper's expert"),
                            ("paper", "paper's result")):
@@ -151,36 +172,50 @@ def write_report(study, out, protocol_rows):
         if facts:
             lines += ["; ".join(facts) + ".", ""]
         paper = float(ref["paper"]) if ref.get("paper", "-") not in ("", "-") else None
-        lines += ["| method | runs | budget (env steps) | final return | final success | "
-                  "first reaches the demonstration | first reaches the paper's result |",
-                  "|---|---|---|---|---|---|---|"]
-        curves = []
-        for r in rows:
-            paths = sorted((out / task).glob(f"{r['method']}-s*.csv"),
-                           key=lambda p: int(re.search(r"-s(\d+)\.csv$", p.name).group(1)))
-            runs = [read_run(p) for p in paths]
-            runs = [x for x in runs if x]
-            curves += [(r["method"], p) for p in paths]
-            if not runs:
-                lines.append(f"| {r['method']} | 0 of {r['seeds']} | {r['steps']:,} | – | – | – | – |")
-                continue
-            demo_reach = ([first_reach(x, "eval_return", demo) for x in runs]
-                          if demo is not None else [])
-            paper_reach = ([first_reach(x, "eval_return", paper) for x in runs]
-                           if paper is not None else [])
-            lines.append(
-                f"| {r['method']} | {len(runs)} of {r['seeds']} | {r['steps']:,} | "
-                f"{mean_std([final_of(x, 'eval_return') for x in runs])} | "
-                f"{mean_std([final_of(x, 'eval_success') for x in runs])} | "
-                f"{reach_text(demo_reach, len(runs)) if demo is not None else '–'} | "
-                f"{reach_text(paper_reach, len(runs)) if paper is not None else '–'} |")
-        lines.append("")
-        references = []
-        if demo is not None:
-            references.append(("demonstration", f"{demo:.2f}"))
+        header = ["method", "runs", "budget (env steps)", "final return", "final success",
+                  "first reaches the demonstration"]
         if paper is not None:
-            references.append(("paper", ref["paper"]))
-        has_success = any(x["eval_success"] > 0 for _, p in curves for x in read_run(p))
+            header.append("first reaches the paper's result")
+        if has_success:
+            header.append(f"first reaches {SUCCESS_TARGET:.0%} success: env steps, wall clock")
+        lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        curves, references = [], []
+        for r in rows:
+            runs = [x for _, x in runs_of[r["method"]]]
+            budget = "none (imitator)" if r["imitator"] else f"{r['steps']:,}"
+            if not runs:
+                lines.append(f"| {r['method']} | 0 of {r['seeds']} | {budget} |"
+                             + " – |" * (len(header) - 3))
+                continue
+            finals = {f: [final_of(x, f) for x in runs] for f in ("eval_return", "eval_success")}
+            cells = [r["method"], f"{len(runs)} of {r['seeds']}", budget,
+                     mean_std(finals["eval_return"]), mean_std(finals["eval_success"])]
+            if r["imitator"]:
+                # No env steps: its final level is a line on the curves, not a curve.
+                cells += ["–"] * (len(header) - len(cells))
+                references.append(("eval_return", r["method"], statistics.mean(finals["eval_return"])))
+                if has_success:
+                    references.append(("eval_success", r["method"],
+                                       statistics.mean(finals["eval_success"])))
+            else:
+                curves += [(r["method"], p) for p, _ in runs_of[r["method"]]]
+                cells.append(reach_text([first_reach(x, "eval_return", demo) for x in runs],
+                                        len(runs)) if demo is not None else "–")
+                if paper is not None:
+                    cells.append(reach_text([first_reach(x, "eval_return", paper) for x in runs],
+                                            len(runs)))
+                if has_success:
+                    cells.append(reach_text(
+                        [first_reach(x, "eval_success", SUCCESS_TARGET) for x in runs], len(runs),
+                        [first_reach(x, "eval_success", SUCCESS_TARGET, "wall_s") for x in runs]))
+            lines.append("| " + " | ".join(cells) + " |")
+        lines.append("")
+        if demo is not None:
+            references.append(("eval_return", "demonstration", demo))
+            if has_success:
+                references.append(("eval_success", "demonstration", demo_success))
+        if paper is not None:
+            references.append(("eval_return", "paper", paper))
         fields = ["eval_return", "eval_success"] if has_success else ["eval_return"]
         if curves and plot(task, curves, out, references, fields):
             lines += [f"![{task}]({task}.png)", ""]
@@ -196,6 +231,8 @@ def main():
     p.add_argument("--protocol", help="protocol file (default: <out>/protocol.tsv)")
     p.add_argument("--summary", action="store_true",
                    help="also print one line per (task, method): final mean, std, runs")
+    p.add_argument("--summary-field", default="eval_return",
+                   help="the figure --summary prints (eval_return or eval_success)")
     a = p.parse_args()
     out = Path(a.out) if a.out else ROOT / "results" / a.study
     try:
@@ -206,7 +243,7 @@ def main():
     write_report(a.study, out, rows)
     print(f"report: wrote {out / 'README.md'}")
     if a.summary:
-        for (task, method), (mean, std, n) in summary(out, rows).items():
+        for (task, method), (mean, std, n) in summary(out, rows, a.summary_field).items():
             print(f"final {task} {method} {mean:.2f} {std:.2f} {n}")
     return 0
 

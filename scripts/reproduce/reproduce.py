@@ -9,7 +9,9 @@ A study is a folder results/STUDY/ with
   protocol.tsv  one row per (task, method): config, env-step budget, evaluation cadence E and
                 episodes N, seeds, demonstrations (file and episodes), extra --set overrides
   reference.tsv optional: per task, the published figures drawn and tabled beside the runs
-Each finished run leaves results/STUDY/TASK/METHOD-sSEED.csv (one row per evaluation:
+A row whose config trains a supervised imitator (algorithm bc) never acts in the environment: it
+runs to its learner.max_iterations, its evaluator scores every published policy, and the report
+draws its final level as a line. Each finished run leaves results/STUDY/TASK/METHOD-sSEED.csv (one row per evaluation:
 env_steps, wall_s, eval_return, eval_success, eval_sparse_return, policy_version, eval_episodes),
 extracted from the run's stats record (runs/NAME/stats.csv: the evaluator's rounds, at the fixed
 cadence evaluator.every_env_steps = E). A run cut short (Ctrl-C, a crash, a lost session) is
@@ -35,8 +37,25 @@ PROTOCOL_COLUMNS = ["task", "method", "config", "steps", "eval_every", "eval_epi
                     "demos", "demo_episodes", "sets"]
 
 
+# Algorithms that learn from the demonstrations alone (no env steps, no step budget).
+IMITATORS = {"bc"}
+
+
 class ProtocolError(Exception):
     pass
+
+
+def algorithm_of(config, sets):
+    """The run's algorithm: the last algorithm=X of the row's overrides, else the config's
+    top-level 'algorithm:' line."""
+    for s in reversed(sets):
+        if s.startswith("algorithm="):
+            return s.split("=", 1)[1]
+    with open(config, encoding="utf-8") as f:
+        for line in f:
+            if line.startswith("algorithm:"):
+                return line.split(":", 1)[1].split("#")[0].strip()
+    return ""
 
 
 def read_protocol(path):
@@ -70,6 +89,7 @@ def read_protocol(path):
         if row["demos"] != "-" and not (ROOT / row["demos"]).exists():
             raise ProtocolError(f"{path}: line {line_no}, field 'demos': no file {row['demos']}")
         row["sets"] = [] if row["sets"] in ("", "-") else row["sets"].split()
+        row["imitator"] = algorithm_of(ROOT / row["config"], row["sets"]) in IMITATORS
         row["line"] = line_no
         rows.append(row)
     return rows
@@ -144,12 +164,15 @@ def write_result(path, rounds):
 def launch(study, row, seed, steps, launcher_args):
     name = run_name(study, row, seed)
     run_dir = ROOT / "runs" / name
-    common = ["--no-setup", "--quiet", "--no-video", "--steps", str(steps)]
+    common = ["--no-setup", "--quiet", "--no-video"]
+    if not row["imitator"]:
+        common += ["--steps", str(steps)]
     if (run_dir / "checkpoints").is_dir() and any((run_dir / "checkpoints").iterdir()):
         cmd = ["scripts/launch_cluster.sh", "--resume", f"runs/{name}"] + common
         how = "resuming"
     else:
-        sets = [f"run.seed={seed}", f"evaluator.every_env_steps={row['eval_every']}",
+        every = 0 if row["imitator"] else row["eval_every"]  # an imitator: every new policy
+        sets = [f"run.seed={seed}", f"evaluator.every_env_steps={every}",
                 f"evaluator.episodes={row['eval_episodes']}", "budget.wall_s=0",
                 "budget.target.metric="] + row["sets"]
         if row["demos"] != "-":
@@ -234,13 +257,20 @@ def main():
             except KeyboardInterrupt:
                 print("reproduce: interrupted; the run resumes from its checkpoints next time")
                 return 130
-            if code != 0 or "step budget reached" not in result:
+            finished = ("the learner finished" if row["imitator"] else "step budget reached")
+            if code != 0 or finished not in result:
                 print(f"reproduce: {run_dir.name} did not finish its budget (exit {code}; "
                       f"{result or 'no RESULT line'}); see {log}", file=sys.stderr)
                 return 1 if code != 130 else 130
-            # The launcher stops within a second of the budget; every run is cut at it exactly.
-            rounds = at_cadence([r for r in evaluations_of(run_dir) if r["env_steps"] <= steps],
-                                row["eval_every"])
+            if row["imitator"]:
+                rounds = evaluations_of(run_dir)  # all at 0 env steps, in policy order
+                rounds.sort(key=lambda r: r["policy_version"])
+                for k, r in enumerate(rounds):
+                    r["eval_episodes"] = k + 1
+            else:
+                # The launcher stops within a second of the budget; every run is cut at it exactly.
+                rounds = at_cadence([r for r in evaluations_of(run_dir) if r["env_steps"] <= steps],
+                                    row["eval_every"])
             if not rounds:
                 print(f"reproduce: {run_dir.name}: no evaluation rounds in its stats record",
                       file=sys.stderr)

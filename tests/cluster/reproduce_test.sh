@@ -3,8 +3,9 @@
 # InvertedDoublePendulum, one seed. A run interrupted by SIGTERM resumes from its checkpoints on
 # the next call and finishes its budget; its CSV holds the evaluator's rounds at the fixed
 # cadence (the first at 0 env steps, then at or after each multiple of E, none past the budget);
-# the report is generated from the CSVs (table row, curves PNG); a finished protocol runs nothing
-# again; a bad protocol names its file, line and field.
+# the report is generated from the CSVs (table row, curves PNG); a supervised imitator (BC) runs
+# to its iteration budget without env steps, every published policy scored, and is reported as a
+# level; a finished protocol runs nothing again; a bad protocol names its file, line and field.
 #   reproduce_test.sh SOURCE_DIR
 set -uo pipefail
 cd "$1"
@@ -12,7 +13,11 @@ study=reproduce-test-$$
 out=$(mktemp -d)
 log=$(mktemp)
 name=$study-inverted-double-pendulum-sparse4-ppo-s1
-cleanup() { pkill -KILL -f -- "run.name=$name" 2>/dev/null; rm -rf "$out" "$log" "runs/$name" "runs/$name.launch.log"; }
+bc_name=$study-inverted-double-pendulum-sparse4-bc-s1
+cleanup() {
+  pkill -KILL -f -- "run.name=$name" 2>/dev/null; pkill -KILL -f -- "run.name=$bc_name" 2>/dev/null
+  rm -rf "$out" "$log" "runs/$name" "runs/$name.launch.log" "runs/$bc_name" "runs/$bc_name.launch.log"
+}
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; cat "$log"; tail -n 20 "runs/$name.launch.log" 2>/dev/null; exit 1; }
 budget=150000 every=20000
@@ -56,14 +61,30 @@ PY
 grep -q "^| ppo | 1 of 1 | 150,000 | " "$out/README.md" || fail "the report has no ppo row: $(cat "$out/README.md")"
 [ -s "$out/inverted-double-pendulum-sparse4.png" ] || fail "no curves PNG"
 
+# An imitator row: no env steps, its own iteration budget, every published policy evaluated.
+printf 'inverted-double-pendulum-sparse4\tbc\tconfigs/inverted-double-pendulum-sparse4-bc.yaml\t%s\t%s\t2\t1\tdemos/inverted-double-pendulum-sparse4.h5\t1\tlearner.max_iterations=400\n' \
+  "$budget" "$every" >>"$out/protocol.tsv"
+scripts/reproduce.sh "$study" --out "$out" >"$log" 2>&1 || fail "the imitator run failed"
+bc_csv=$out/inverted-double-pendulum-sparse4/bc-s1.csv
+[ -s "$bc_csv" ] || fail "no $bc_csv"
+python3 - "$bc_csv" <<'PY' >>"$log" 2>&1 || fail "the imitator's CSV is wrong (see above)"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) >= 2, f"only {len(rows)} evaluations of the imitator"
+assert all(int(r["env_steps"]) == 0 for r in rows), "an imitator with env steps"
+versions = [int(r["policy_version"]) for r in rows]
+assert versions == sorted(versions) and len(set(versions)) == len(versions), versions
+PY
+grep -q "^| bc | 1 of 1 | none (imitator) | " "$out/README.md" || fail "the report has no imitator row: $(cat "$out/README.md")"
+
 # Done runs are not run again; the report regenerates from the CSVs alone.
 scripts/reproduce.sh "$study" --out "$out" >"$log" 2>&1 || fail "a finished protocol failed"
-grep -q "1 done, 0 to run" "$log" || fail "a finished protocol ran again"
+grep -q "2 done, 0 to run" "$log" || fail "a finished protocol ran again"
 
 # A bad protocol: file, line and field named, exit 2.
 printf 'inverted-double-pendulum-sparse4\tppo\tconfigs/inverted-double-pendulum-sparse4-ppo.yaml\tmany\t1\t1\t1\t-\t0\t-\n' >>"$out/protocol.tsv"
 scripts/reproduce.sh "$study" --out "$out" >"$log" 2>&1
 code=$?
 [ "$code" = 2 ] || fail "a bad protocol exited $code, not 2"
-grep -q "protocol.tsv: line 3, field 'steps'" "$log" || fail "the error does not name the line and field"
+grep -q "protocol.tsv: line 4, field 'steps'" "$log" || fail "the error does not name the line and field"
 echo "PASS"

@@ -42,6 +42,23 @@ TEST(DemoDatasetTest, EpisodesFollowTerminalsAndTimeouts) {
   EXPECT_TRUE(episodes[2].truncated);  // the data ends inside the episode: bootstrap
 }
 
+TEST(DemoDatasetTest, FirstEpisodesKeepsTheirRowsAndReturns) {
+  DemoDataset d = MakeDataset();
+  d.episode_returns = d.ComputeEpisodeReturns();
+  const DemoDataset two = FirstEpisodes(d, 2);
+  ASSERT_EQ(two.Episodes().size(), 2u);
+  EXPECT_EQ(two.size(), 5u);  // rows 0-4
+  EXPECT_EQ(two.observations.size(), 10u);
+  EXPECT_EQ(two.next_observations.back(), -5.0f);
+  EXPECT_EQ(two.actions.back(), 0.4f);
+  ASSERT_EQ(two.episode_returns.size(), 2u);
+  EXPECT_EQ(two.episode_returns[1], d.episode_returns[1]);
+  EXPECT_NO_THROW(Validate(two, "first-two"));
+  EXPECT_EQ(FirstEpisodes(d, 1).size(), 3u);
+  EXPECT_EQ(FirstEpisodes(d, 0).size(), 6u);  // 0: all
+  EXPECT_EQ(FirstEpisodes(d, 9).size(), 6u);  // more than there are: all
+}
+
 TEST(DemoDatasetTest, BothFlagsMeanTerminated) {
   DemoDataset d = MakeDataset();
   d.timeouts[2] = 1;

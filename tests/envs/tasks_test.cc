@@ -54,6 +54,10 @@ constexpr Dims kDims[] = {
     {"peg-insertion-shaped", 26, 7, 250, -1, 1},
     {"clip-insertion", 26, 7, 250, -1, 1},
     {"clip-insertion-shaped", 26, 7, 250, -1, 1},
+    {"peg-insertion-hard", 26, 7, 250, -1, 1},
+    {"peg-insertion-hard-shaped", 26, 7, 250, -1, 1},
+    {"clip-insertion-hard", 26, 7, 250, -1, 1},
+    {"clip-insertion-hard-shaped", 26, 7, 250, -1, 1},
 };
 
 TEST(TasksTest, EveryRegisteredTaskHasDocumentedDimensions) {

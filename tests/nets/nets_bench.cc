@@ -2,7 +2,8 @@
 //   sgemm  the machine's single-core sgemm peak (cblas_sgemm, 1024^3, column-major; best repeat)
 //   ddpg   one DDPG update, batch 256, 256-256 actor and critic, Hopper sizes (obs 11, act 3):
 //          critic step on the TD target of the target nets, actor step through grad_a Q,
-//          Polyak updates of both targets
+//          Polyak updates of both targets; --ddpg-shape OBS,ACT,HIDDEN,BATCH times other shapes
+//          (scripts/bench/ddpgfd.sh: the learner's own, e.g. 26,7,128,256 for the arm tasks)
 //   ppo    one PPO minibatch update, batch 64, 64-64 tanh Gaussian policy and value net,
 //          clipped surrogate + value loss, joint grad-norm clipping, Adam
 //   act    an actor's per-step inference at batch 1: the DDPG policy (256-256) and the PPO
@@ -70,8 +71,13 @@ double Rate(const std::function<void()>& fn, double seconds, int repeats, bool b
   return best ? rates.back() : rates[rates.size() / 2];
 }
 
+// Sizes of the DDPG update (default: Hopper's, 256-256 nets, batch 256).
+struct DdpgShape {
+  int obs = 11, act = 3, hidden = 256, batch = 256;
+};
+
 struct Ddpg {
-  static constexpr int kObs = 11, kAct = 3, kBatch = 256;
+  const int kObs, kAct, kBatch;
   static constexpr float kGamma = 0.99f, kTau = 0.005f;
   DeterministicPolicy actor, actor_target;
   QCritic critic, critic_target;
@@ -79,10 +85,13 @@ struct Ddpg {
   Matrix s, a, s2;
   RowVector r, not_done, y, dq, dq_actor;
 
-  Ddpg()
-      : actor({.obs_dim = kObs, .act_dim = kAct, .hidden = {256, 256}}, 1),
+  explicit Ddpg(DdpgShape shape = {})
+      : kObs(shape.obs),
+        kAct(shape.act),
+        kBatch(shape.batch),
+        actor({.obs_dim = kObs, .act_dim = kAct, .hidden = {shape.hidden, shape.hidden}}, 1),
         actor_target(actor),
-        critic({.obs_dim = kObs, .act_dim = kAct, .hidden = {256, 256}}, 2),
+        critic({.obs_dim = kObs, .act_dim = kAct, .hidden = {shape.hidden, shape.hidden}}, 2),
         critic_target(critic),
         actor_opt(actor.parameters().layout(), {.learning_rate = 1e-4f}),
         critic_opt(critic.parameters().layout(), {.learning_rate = 1e-3f}) {
@@ -282,6 +291,7 @@ int main(int argc, char** argv) {
   double seconds = 1.0;
   double denormal_fraction = 0.25;
   int repeats = 5;
+  DdpgShape ddpg_shape;
   std::vector<std::string> what;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -291,6 +301,13 @@ int main(int argc, char** argv) {
       repeats = std::atoi(argv[++i]);
     } else if (arg == "--denormal-fraction" && i + 1 < argc) {
       denormal_fraction = std::atof(argv[++i]);
+    } else if (arg == "--ddpg-shape" && i + 1 < argc) {
+      DdpgShape& d = ddpg_shape;
+      if (std::sscanf(argv[++i], "%d,%d,%d,%d", &d.obs, &d.act, &d.hidden, &d.batch) != 4 ||
+          d.obs < 1 || d.act < 1 || d.hidden < 1 || d.batch < 1) {
+        std::fprintf(stderr, "nets_bench: --ddpg-shape wants OBS,ACT,HIDDEN,BATCH (positive)\n");
+        return 2;
+      }
     } else if (arg == "sgemm" || arg == "ddpg" || arg == "ppo" || arg == "act" ||
                arg == "denormal") {
       what.push_back(arg);
@@ -298,7 +315,7 @@ int main(int argc, char** argv) {
       std::fprintf(
           stderr,
           "usage: nets_bench [sgemm] [ddpg] [ppo] [act] [denormal] [--seconds S] [--repeats N]"
-          " [--denormal-fraction F]\n");
+          " [--denormal-fraction F] [--ddpg-shape OBS,ACT,HIDDEN,BATCH]\n");
       return 2;
     }
   }
@@ -316,7 +333,7 @@ int main(int argc, char** argv) {
     if (w == "sgemm") {
       std::printf("sgemm_gflops=%.2f\n", SgemmPeak(1024, seconds, repeats));
     } else if (w == "ddpg") {
-      Ddpg ddpg;
+      Ddpg ddpg(ddpg_shape);
       const double rate = Rate([&] { ddpg.Update(); }, seconds, repeats);
       std::printf("ddpg_updates_per_s=%.1f\nddpg_mflop_per_update=%.2f\nddpg_gflops=%.2f\n", rate,
                   ddpg.Flops() / 1e6, rate * ddpg.Flops() / 1e9);

@@ -78,13 +78,15 @@ class ReplayProcessTest : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
 
-  fs::path WriteConfig(const std::string& replay_extra, bool with_demos) {
+  fs::path WriteConfig(const std::string& replay_extra, bool with_demos, int demo_episodes = 0) {
     const fs::path p = dir_ / "config.yaml";
     std::ofstream out(p);
     out << "run: {name: " << run_ << ", dir: " << (dir_ / "run").string() << "}\n"
         << "task: {name: hopper}\n"
         << "dds: {learner_id: learner-0}\n";  // replay_fake_learner's id
-    if (with_demos) out << "demos: {path: " << (dir_ / "demos.h5").string() << "}\n";
+    if (with_demos)
+      out << "demos: {path: " << (dir_ / "demos.h5").string() << ", episodes: " << demo_episodes
+          << "}\n";
     out << "replay:\n"
         << "  checkpoint: {every_s: 0}\n"
         << "  tables:\n"
@@ -202,6 +204,21 @@ TEST_F(ReplayProcessTest, FakeActorToFakeLearner) {
   EXPECT_FALSE(server->Wait(0ms).has_value()) << ReadText(dir_ / "server.log");
   server->Signal(SIGTERM);
   EXPECT_EQ(server->Wait(20s), 0) << ReadText(dir_ / "server.log");
+}
+
+// demos.episodes seeds the tables with the file's first episodes only (studies of 1, 5 or 20
+// demonstrations from one file).
+TEST_F(ReplayProcessTest, SeedsOnlyTheFirstDemoEpisodes) {
+  demos::DemoDataset demos = testing::MakeDemos(11, 3, 2, 30);
+  demos.task = "hopper";
+  demos::WriteDataset((dir_ / "demos.h5").string(), demos);
+  auto server = StartServer(WriteConfig("min_size_to_sample: 100", true, 1), false, "server.log");
+  ASSERT_TRUE(WaitStats([](const Stats& s) { return s.demo_count > 0; }))
+      << ReadText(dir_ / "server.log");
+  EXPECT_EQ(last_.demo_count, 30u) << ReadText(dir_ / "server.log");
+  server->Signal(SIGTERM);
+  EXPECT_EQ(server->Wait(20s), 0) << ReadText(dir_ / "server.log");
+  EXPECT_NE(ReadText(dir_ / "server.log").find("(1 of the file's 2 episodes)"), std::string::npos);
 }
 
 TEST_F(ReplayProcessTest, CheckpointOnSigtermResumeAndCorruption) {

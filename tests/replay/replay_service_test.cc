@@ -253,6 +253,7 @@ TEST(ReplayServiceConfigTest, DefaultsFromTheSharedSchema) {
   EXPECT_EQ(r.act_dim, 3u);
   EXPECT_EQ(r.task, "hopper");
   EXPECT_EQ(r.demos_path, "d.h5");
+  EXPECT_EQ(r.demo_episodes, 0);  // all of the file
   EXPECT_EQ(r.checkpoint_path, "runs/r1/checkpoints/replay.ckpt");
   ASSERT_EQ(r.tables.size(), 1u);
   EXPECT_EQ(r.tables[0].obs_dim, 11u);
@@ -266,6 +267,12 @@ TEST(ReplayServiceConfigTest, DefaultsFromTheSharedSchema) {
   EXPECT_EQ(r.act_dim, 6u);
   EXPECT_EQ(r.demos_path, "other.h5");
   EXPECT_EQ(r.checkpoint_path, "/tmp/x/checkpoints/replay.ckpt");
+  // The run's demos.episodes (a study of 1, 5 or 20 demonstrations from one file) reaches the
+  // replay server; replay.demo_episodes overrides it.
+  c.ApplyOverride("demos.episodes=5");
+  EXPECT_EQ(ReplayServiceConfigFrom(c).demo_episodes, 5);
+  c.ApplyOverride("replay.demo_episodes=1");
+  EXPECT_EQ(ReplayServiceConfigFrom(c).demo_episodes, 1);
   c.ApplyOverride("replay.checkpoint.path=\"\"");
   EXPECT_EQ(ReplayServiceConfigFrom(c).checkpoint_path, "");
   c.ApplyOverride("replay.checkpoint.path=a/b.ckpt");
