@@ -1,11 +1,10 @@
 # The default job of scripts/launch_cluster.sh: DDPGfD on the 7-DoF arm peg insertion (a task of
 # Večerík et al. 2017), reward 1 on insertion only, from five imperfect scripted demonstrations
-# (demos/peg-insertion.h5: four insertions and one failed episode). Behaviour cloning of the
-# demonstrations alone does not insert (evaluation success 0 after pretraining); the policy learns
-# to insert from its own experience within minutes on a 2-core machine. Smaller networks and 2
-# updates per env step (configs/peg-insertion-ddpgfd.yaml: 256-256, 4 per step) keep it quick.
-# Evaluation reports the dense return (minus the distance to the hole, per step) and the success
-# rate over the last 10 evaluation episodes.
+# (demos/peg-insertion.h5: four insertions and one failed episode), with the settings of the
+# insertion study (configs/insertion-ddpgfd.yaml, results/ddpgfd/). The policy starts from
+# pretraining on the demonstrations and learns to insert reliably from its own experience within
+# minutes on a 2-core machine (2 updates per env step). Evaluation reports the dense return (minus
+# the distance to the hole, per step) and the success rate over the last 10 evaluation episodes.
 run:
   name: default
   seed: 1
@@ -24,7 +23,7 @@ actor:
   chunk_length: 25
   initial: random
   noise: {type: gaussian, scale: 0.1, spread: 2}
-evaluator: {episodes: 10}
+evaluator: {episodes: 10, every_env_steps: 2000}
 replay:
   obs_dim: 26
   act_dim: 7
@@ -60,7 +59,10 @@ learner:
   updates_per_env_step: 2
   min_demo_fraction: 0.1
   pretrain: {steps: 2000, actor: true}
-  bc: {weight: 1.0, q_filter: true}
+  # BC on every demonstration sample, no Q-filter: on peg insertion the filter kept 0.3-4 % of
+  # them (the critic rates the actor's own action higher almost everywhere) and DDPGfD ended at
+  # success 0.1-0.2 after 60k env steps; unfiltered BC at weight 10 ended at 0.98 (results/ddpgfd/tuning).
+  bc: {weight: 10.0, q_filter: false}
   # Clipped double-Q and target smoothing: with plain critics Q rises without a single insertion
   # (overestimation from the demonstration pretraining).
   td3: {twin_critics: true, target_noise: 0.2, noise_clip: 0.5, policy_delay: 2}

@@ -56,10 +56,13 @@ learner:
   table: prioritized
   send_priorities: true
   updates_per_env_step: 2
-  # What the demonstrations add: a share of every batch, pretraining, and the Q-filtered BC loss.
+  # What the demonstrations add: a share of every batch, pretraining, and the BC loss.
   min_demo_fraction: 0.1
   pretrain: {steps: 2000, actor: true}
-  bc: {weight: 1.0, q_filter: true}
+  # BC on every demonstration sample, no Q-filter: on peg insertion the filter kept 0.3-4 % of
+  # them (the critic rates the actor's own action higher almost everywhere) and DDPGfD ended at
+  # success 0.1-0.2 after 60k env steps; unfiltered BC at weight 10 ended at 0.98 (results/ddpgfd/tuning).
+  bc: {weight: 10.0, q_filter: false}
   # Clipped double-Q and target smoothing: with plain critics Q rises without a single insertion
   # (overestimation from the demonstration pretraining).
   td3: {twin_critics: true, target_noise: 0.2, noise_clip: 0.5, policy_delay: 2}

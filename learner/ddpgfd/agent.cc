@@ -162,10 +162,20 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
   const double mean_q_pi = q_all.leftCols(B).mean();
   nets::RowVector q_demo_full, q_pi_full;
   if (bc) {
-    // Q-filter over the whole batch: non-demo entries are ignored by QFilterMask.
+    // Q-filter over the whole batch: non-demo entries are ignored by QFilterMask. With twin
+    // critics and bc.q_filter_twin_min, both sides are judged by min(Q1, Q2): the actor's own
+    // action is where one critic's error is most optimistic.
     q_demo_full = nets::RowVector::Zero(B);
     q_pi_full = q_all.leftCols(B);
     for (int64_t d = 0; d < D; ++d) q_demo_full[demo_index_[d]] = q_all[B + d];
+    if (twin && settings_.q_filter && settings_.q_filter_twin_min) {
+      const nets::ConstRowVectorMap q2_all = critic2_.Forward(obs_cat_, act_cat_);
+      q_pi_full = q_pi_full.cwiseMin(q2_all.leftCols(B));
+      for (int64_t d = 0; d < D; ++d) {
+        float& q = q_demo_full[demo_index_[d]];
+        q = std::min(q, q2_all[B + d]);
+      }
+    }
   }
   dq_actor_ = nets::RowVector::Zero(B + D);
   dq_actor_.leftCols(B).setOnes();

@@ -97,6 +97,9 @@ DdpgfdSettings ReadDdpgfdSettings(const Config& config) {
                    {"λ_BC: behaviour-cloning loss weight on demo samples (Nair et al. 2018)", 0});
   s.q_filter =
       l.Get<bool>("bc.q_filter", s.q_filter, {"apply BC only where Q(s, a_demo) > Q(s, π(s))"});
+  s.q_filter_twin_min =
+      l.Get<bool>("bc.q_filter_twin_min", s.q_filter_twin_min,
+                  {"with twin critics, the Q-filter judges both actions by min(Q1, Q2)"});
   s.td3.twin_critics =
       l.Get<bool>("td3.twin_critics", s.td3.twin_critics, {"clipped double-Q (td3: true)"});
   s.td3.target_noise =

@@ -2,6 +2,7 @@
 // update against an independent recomputation with copies of its networks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/error.h"
@@ -279,6 +280,38 @@ TEST(Agent, QFilterDropsDemosTheCriticRanksBelowThePolicy) {
   // A random critic prefers the demo action for some samples and not for others.
   EXPECT_GT(r.q_filter_kept, 0.0);
   EXPECT_LT(r.q_filter_kept, 1.0);
+}
+
+// With twin critics, bc.q_filter_twin_min judges the demo and the policy action by min(Q1, Q2)
+// (the stepped critics, at the policy's action before its step); without it, by Q1 alone.
+TEST(Agent, QFilterWithTwinMinComparesThePessimisticEstimates) {
+  for (bool twin_min : {false, true}) {
+    DdpgfdSettings s = SmallSettings();
+    s.bc_weight = 1.0f;
+    s.q_filter = true;
+    s.q_filter_twin_min = twin_min;
+    s.td3.twin_critics = true;
+    s.td3.policy_delay = 1;
+    DdpgfdAgent agent(s, SmallPolicy(3, 2), 5);
+    replay::SampleBatch batch = RandomBatch(64, 4, 3, 2, 9);
+    std::fill(batch.is_demo.begin(), batch.is_demo.end(), 1);
+    nets::DeterministicPolicy policy = agent.policy();
+    const UpdateReport r = agent.Update(batch, UpdateMode::kTrain);
+    ASSERT_TRUE(r.actor_updated);
+    nets::Matrix obs0, act0, next;
+    GatherInputs(batch, false, obs0, act0, next);
+    const nets::Matrix a_pi = policy.Forward(obs0);
+    nets::QCritic q1 = agent.critic(), q2 = agent.critic2();
+    const nets::RowVector q1_demo = q1.Forward(obs0, act0), q1_pi = q1.Forward(obs0, a_pi);
+    const nets::RowVector q2_demo = q2.Forward(obs0, act0), q2_pi = q2.Forward(obs0, a_pi);
+    int expected = 0;
+    for (int b = 0; b < 64; ++b) {
+      const float demo = twin_min ? std::min(q1_demo[b], q2_demo[b]) : q1_demo[b];
+      const float pi = twin_min ? std::min(q1_pi[b], q2_pi[b]) : q1_pi[b];
+      expected += demo > pi ? 1 : 0;
+    }
+    EXPECT_NEAR(r.q_filter_kept, expected / 64.0, 1.5 / 64) << "twin_min " << twin_min;
+  }
 }
 
 TEST(Agent, RejectsBatchesOfOtherDimensions) {
