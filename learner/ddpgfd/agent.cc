@@ -34,14 +34,17 @@ const policy::PolicyConfig& CheckDeterministic(const policy::PolicyConfig& p) {
 
 }  // namespace
 
-DdpgfdAgent::DdpgfdAgent(const DdpgfdSettings& settings, const policy::PolicyConfig& policy_config, uint64_t seed)
+DdpgfdAgent::DdpgfdAgent(const DdpgfdSettings& settings, const policy::PolicyConfig& policy_config,
+                         uint64_t seed)
     : settings_(settings),
       normalise_(CheckDeterministic(policy_config).normalise_observations),
       policy_(policy_config.deterministic, seed),
       target_policy_(policy_),
       critic_(CriticSpecFor(settings, policy_config), seed + 1),
       target_critic_(critic_),
-      critic2_(settings.td3.twin_critics ? nets::QCritic(CriticSpecFor(settings, policy_config), seed + 2) : critic_),
+      critic2_(settings.td3.twin_critics
+                   ? nets::QCritic(CriticSpecFor(settings, policy_config), seed + 2)
+                   : critic_),
       target_critic2_(critic2_),
       actor_opt_(policy_.parameters().layout(), AdamFor(settings.actor_lr)),
       critic_opt_(critic_.parameters().layout(), AdamFor(settings.critic_lr)),
@@ -49,8 +52,8 @@ DdpgfdAgent::DdpgfdAgent(const DdpgfdSettings& settings, const policy::PolicyCon
       normaliser_(policy_config.deterministic.obs_dim),
       rng_(seed * 7919 + 17) {}
 
-void DdpgfdAgent::CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets::MatrixRef& obs0, bool with_n,
-                             bool record) {
+void DdpgfdAgent::CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets::MatrixRef& obs0,
+                             bool with_n, bool record) {
   const int64_t B = obs0.cols();
   const float lambda_n = with_n ? settings_.lambda_n : 0.0f;
   critic.parameters().ZeroGrad();
@@ -86,9 +89,11 @@ void DdpgfdAgent::CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets:
   }
   critic.Backward(dq_, nets::GradMode::kParams);
   double l2 = 0;
-  if (settings_.critic_l2 > 0) l2 = nets::AddL2Regularisation(critic.parameters(), settings_.critic_l2);
-  const float norm = settings_.grad_clip > 0 ? nets::ClipGradNorm(critic.parameters(), settings_.grad_clip)
-                                             : critic.parameters().grads().norm();
+  if (settings_.critic_l2 > 0)
+    l2 = nets::AddL2Regularisation(critic.parameters(), settings_.critic_l2);
+  const float norm = settings_.grad_clip > 0
+                         ? nets::ClipGradNorm(critic.parameters(), settings_.grad_clip)
+                         : critic.parameters().grads().norm();
   opt.Step(critic.parameters());
   if (record) {
     report_.l2_loss = l2;
@@ -102,7 +107,8 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
   const uint32_t n = batch.sequence_length - 1;
   if (B == 0 || batch.obs_dim != static_cast<uint32_t>(policy_.obs_dim()) ||
       batch.act_dim != static_cast<uint32_t>(policy_.act_dim()))
-    throw Error(ErrorCode::kInvalidArgument, "ddpgfd agent: batch dimensions do not match the networks");
+    throw Error(ErrorCode::kInvalidArgument,
+                "ddpgfd agent: batch dimensions do not match the networks");
   const bool with_n = settings_.n_step > 1 && settings_.lambda_n > 0 && n > 1;
   report_ = UpdateReport{};
   const bool twin = settings_.td3.twin_critics;
@@ -122,8 +128,8 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
   if (rewriter_) rewriter_(batch, rewards_);
   a_next_ = target_policy_.Forward(next);
   if (settings_.td3.target_noise > 0)
-    SmoothTargetActions(a_next_, policy_.action_low(), policy_.action_high(), settings_.td3.target_noise,
-                        settings_.td3.noise_clip, rng_);
+    SmoothTargetActions(a_next_, policy_.action_low(), policy_.action_high(),
+                        settings_.td3.target_noise, settings_.td3.noise_clip, rng_);
   q_next_ = target_critic_.Forward(next, a_next_);
   if (twin) {
     q2_ = target_critic2_.Forward(next, a_next_);
@@ -180,8 +186,8 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
   dq_actor_ = nets::RowVector::Zero(B + D);
   dq_actor_.leftCols(B).setOnes();
   const nets::Matrix& grad_all = critic_.Backward(dq_actor_, nets::GradMode::kInputOnly);
-  ComputePriorities(delta_sq_, grad_all.leftCols(B), settings_.lambda_grad, settings_.priority_epsilon,
-                    priorities_);
+  ComputePriorities(delta_sq_, grad_all.leftCols(B), settings_.lambda_grad,
+                    settings_.priority_epsilon, priorities_);
   double p_sum = 0;
   for (float p : priorities_) p_sum += p;
   report_.priority_mean = p_sum / B;
@@ -191,7 +197,8 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
     d_act_ = grad_all.leftCols(B) * (-1.0f / static_cast<float>(B));
     double bc_loss = 0;
     if (bc) {
-      const int kept = QFilterMask(batch.is_demo, q_demo_full, q_pi_full, settings_.q_filter, mask_);
+      const int kept =
+          QFilterMask(batch.is_demo, q_demo_full, q_pi_full, settings_.q_filter, mask_);
       report_.q_filter_kept = static_cast<double>(kept) / static_cast<double>(D);
       const float scale = settings_.bc_weight / static_cast<float>(D);
       for (int64_t d = 0; d < D; ++d) {
@@ -204,8 +211,9 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
     }
     policy_.Backward(d_act_);
     if (settings_.actor_l2 > 0) nets::AddL2Regularisation(policy_.parameters(), settings_.actor_l2);
-    report_.actor_grad_norm = settings_.grad_clip > 0 ? nets::ClipGradNorm(policy_.parameters(), settings_.grad_clip)
-                                                      : policy_.parameters().grads().norm();
+    report_.actor_grad_norm = settings_.grad_clip > 0
+                                  ? nets::ClipGradNorm(policy_.parameters(), settings_.grad_clip)
+                                  : policy_.parameters().grads().norm();
     actor_opt_.Step(policy_.parameters());
     report_.actor_loss = -mean_q_pi + bc_loss;
     report_.bc_loss = bc_loss;
@@ -216,7 +224,8 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
   if ((updates_ % static_cast<uint64_t>(settings_.td3.policy_delay)) == 0) {
     nets::PolyakUpdate(policy_.parameters(), target_policy_.parameters(), settings_.tau);
     nets::PolyakUpdate(critic_.parameters(), target_critic_.parameters(), settings_.tau);
-    if (twin) nets::PolyakUpdate(critic2_.parameters(), target_critic2_.parameters(), settings_.tau);
+    if (twin)
+      nets::PolyakUpdate(critic2_.parameters(), target_critic2_.parameters(), settings_.tau);
   }
   ++updates_;
   return report_;
@@ -245,7 +254,8 @@ void DdpgfdAgent::Save(CheckpointWriter& w) const {
 
 void DdpgfdAgent::Load(const CheckpointReader& r) {
   if ((r.GetU64("agent.twin") != 0) != settings_.td3.twin_critics)
-    throw Error(ErrorCode::kLayoutMismatch, r.path() + ": checkpoint and config disagree on td3.twin_critics");
+    throw Error(ErrorCode::kLayoutMismatch,
+                r.path() + ": checkpoint and config disagree on td3.twin_critics");
   r.GetWeights("agent.policy", policy_.parameters());
   r.GetWeights("agent.target_policy", target_policy_.parameters());
   r.GetWeights("agent.critic", critic_.parameters());

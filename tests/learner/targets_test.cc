@@ -1,5 +1,7 @@
 // Targets, priorities, Q-filter and TD3 details against hand-computed values, and the agent's
 // update against an independent recomputation with copies of its networks.
+#include "learner/ddpgfd/targets.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 
 #include "core/common/error.h"
 #include "learner/ddpgfd/agent.h"
-#include "learner/ddpgfd/targets.h"
 #include "tests/learner/test_util.h"
 
 namespace apprentice::learner::ddpgfd {
@@ -30,7 +31,8 @@ replay::SampleBatch HandBatch() {
     for (int k = 0; k < 3; ++k) b.rewards[i * 3 + k] = r[i][k];
   b.step_flags[1 * 3 + 1] = apprentice_msg_kStepTerminated;  // sequence 1 ends in a termination
   b.step_flags[2 * 3 + 0] = apprentice_msg_kStepTruncated;   // sequence 2: time limit, bootstraps
-  b.step_flags[3 * 3 + 0] = apprentice_msg_kStepTerminated | apprentice_msg_kStepTruncated;  // both: no bootstrap
+  b.step_flags[3 * 3 + 0] =
+      apprentice_msg_kStepTerminated | apprentice_msg_kStepTruncated;  // both: no bootstrap
   for (uint32_t i = 0; i < 4; ++i) b.actions[i * 3] = 0.1f * i;
   return b;
 }
@@ -91,8 +93,7 @@ TEST(Priorities, AreDeltaSquaredPlusLambda3GradNormSquaredPlusEpsilon) {
   nets::RowVector delta_sq(3);
   delta_sq << 0.25f, 4.0f, 0.0f;
   nets::Matrix grad(2, 3);
-  grad << 1, 0, 3,
-          2, 0, 4;
+  grad << 1, 0, 3, 2, 0, 4;
   std::vector<float> p;
   ComputePriorities(delta_sq, grad, 0.5f, 1e-3f, p);
   ASSERT_EQ(p.size(), 3u);
@@ -173,10 +174,12 @@ TEST(Agent, PrioritiesMatchAnIndependentRecomputation) {
       const float h = 1e-2f;
       hi[j] += h;
       lo[j] -= h;
-      const double g = (QAt(critic_after, obs0.col(b), hi) - QAt(critic_after, obs0.col(b), lo)) / (2 * h);
+      const double g =
+          (QAt(critic_after, obs0.col(b), hi) - QAt(critic_after, obs0.col(b), lo)) / (2 * h);
       grad_sq += g * g;
     }
-    const double expected = d1 * d1 + s.lambda_n * dn * dn + s.lambda_grad * grad_sq + s.priority_epsilon;
+    const double expected =
+        d1 * d1 + s.lambda_n * dn * dn + s.lambda_grad * grad_sq + s.priority_epsilon;
     EXPECT_NEAR(agent.priorities()[b], expected, 2e-3 * (1 + expected)) << "sequence " << b;
   }
   EXPECT_NEAR(report.critic_loss_1, loss1, 1e-4 * (1 + loss1));
@@ -226,7 +229,8 @@ TEST(Agent, DelayedActorUpdatesStepThePolicyEveryDUpdates) {
     const bool updated = agent.Update(batch, UpdateMode::kTrain).actor_updated;
     stepped.push_back(updated);
     const bool changed = (agent.policy().parameters().values() - before).norm() > 0;
-    const bool target_changed = (agent.target_policy().parameters().values() - target_before).norm() > 0;
+    const bool target_changed =
+        (agent.target_policy().parameters().values() - target_before).norm() > 0;
     EXPECT_EQ(changed, updated) << "update " << i;
     EXPECT_EQ(target_changed, updated) << "update " << i;
   }
