@@ -1,6 +1,8 @@
 // The sample client against a real replay service over loopback DDS: no requests before a server
 // is matched, NOT_READY while the table fills, batches once it has data, prefetch bounded,
 // BAD_REQUEST reported, reconfiguration.
+#include "learner/sample_client.h"
+
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -9,30 +11,15 @@
 #include "core/dds/reader.h"
 #include "core/dds/sequence.h"
 #include "core/dds/writer.h"
-#include "learner/sample_client.h"
 #include "replay_server/replay_service.h"
 #include "tests/common/subprocess.h"
 #include "tests/dds/sample_builders.h"
+#include "tests/learner/small_replay_service.h"
 
 namespace apprentice::learner {
 namespace {
 
 using namespace std::chrono_literals;
-
-replay::ReplayServiceConfig ServiceConfig() {
-  replay::ReplayServiceConfig c;
-  c.obs_dim = 11;
-  c.act_dim = 3;
-  replay::TableOptions t;
-  t.name = "prioritized";
-  t.obs_dim = 11;
-  t.act_dim = 3;
-  t.capacity = 10000;
-  t.rate_limiter.min_size_to_sample = 16;
-  c.tables.push_back(t);
-  c.max_request_wait = 300ms;
-  return c;
-}
 
 SampleSpec Spec() {
   SampleSpec s;
@@ -67,7 +54,7 @@ TEST(SampleClient, SendsNothingWithoutAServer) {
 TEST(SampleClient, NotReadyThenBatchesWithBoundedPrefetch) {
   const std::string run = apprentice::testing::UniqueRunId("learner-sc");
   dds::Node server_node({0, run, "replay-0"});
-  replay::ReplayService service(server_node, ServiceConfig());
+  replay::ReplayService service(server_node, apprentice::testing::SmallReplayServiceConfig());
   service.Start();
   dds::Node node({0, run, "learner-0"});
   SampleClient client(node, Options(), Spec());
@@ -107,7 +94,8 @@ TEST(SampleClient, NotReadyThenBatchesWithBoundedPrefetch) {
   client.Reconfigure(bad);
   std::string message;
   st = NextStatus::kTimeout;
-  for (int i = 0; i < 50 && st == NextStatus::kTimeout; ++i) st = client.Next(&batch, 100ms, &message);
+  for (int i = 0; i < 50 && st == NextStatus::kTimeout; ++i)
+    st = client.Next(&batch, 100ms, &message);
   EXPECT_EQ(st, NextStatus::kBadRequest);
   EXPECT_NE(message.find("no-such-table"), std::string::npos) << message;
   // Reconfiguring back recovers; longer sequences now.
@@ -125,7 +113,7 @@ TEST(SampleClient, NotReadyThenBatchesWithBoundedPrefetch) {
 TEST(SampleClient, ASingleForgedBadRequestIsCountedNotFatal) {
   const std::string run = apprentice::testing::UniqueRunId("learner-sc-forged");
   dds::Node server_node({0, run, "replay-0"});
-  replay::ReplayService service(server_node, ServiceConfig());
+  replay::ReplayService service(server_node, apprentice::testing::SmallReplayServiceConfig());
   service.Start();
   dds::Node actor_node({0, run, "actor-0"});
   dds::Writer<dds::TrajectoryChunk> chunks(actor_node);
@@ -153,7 +141,8 @@ TEST(SampleClient, ASingleForgedBadRequestIsCountedNotFatal) {
   while (forged < kBadRequestsToFail - 1 && std::chrono::steady_clock::now() < deadline) {
     requests.Wait(100ms);
     requests.Take([&](const dds::SampleRequest& r) {
-      if (forged >= kBadRequestsToFail - 1 || dds::GetString(r.header.sender_id) != "learner-0") return;
+      if (forged >= kBadRequestsToFail - 1 || dds::GetString(r.header.sender_id) != "learner-0")
+        return;
       dds::SampleReply reply{};
       reply.request_id = r.request_id;
       dds::SetString(reply.requester_id, "learner-0");

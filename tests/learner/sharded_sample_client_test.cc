@@ -13,26 +13,12 @@
 #include "replay_server/replay_service.h"
 #include "tests/common/subprocess.h"
 #include "tests/dds/sample_builders.h"
+#include "tests/learner/small_replay_service.h"
 
 namespace apprentice::learner {
 namespace {
 
 using namespace std::chrono_literals;
-
-replay::ReplayServiceConfig ServiceConfig() {
-  replay::ReplayServiceConfig c;
-  c.obs_dim = 11;
-  c.act_dim = 3;
-  replay::TableOptions t;
-  t.name = "prioritized";
-  t.obs_dim = 11;
-  t.act_dim = 3;
-  t.capacity = 10000;
-  t.rate_limiter.min_size_to_sample = 16;
-  c.tables.push_back(t);
-  c.max_request_wait = 300ms;
-  return c;
-}
 
 TEST(ShardedSampleClient, SplitsByMassAndRoutesPrioritiesToTheOwningShard) {
   const std::string run = apprentice::testing::UniqueRunId("learner-shards");
@@ -43,7 +29,8 @@ TEST(ShardedSampleClient, SplitsByMassAndRoutesPrioritiesToTheOwningShard) {
     server_nodes.push_back(std::make_unique<dds::Node>(
         dds::NodeOptions{0, run, replay::ShardSenderId("replay", k, kShards),
                          replay::ShardServerPartitions(run, k, kShards)}));
-    services.push_back(std::make_unique<replay::ReplayService>(*server_nodes[k], ServiceConfig()));
+    services.push_back(std::make_unique<replay::ReplayService>(
+        *server_nodes[k], apprentice::testing::SmallReplayServiceConfig()));
     services[k]->Start();
   }
   // Shard 0 gets three times the steps of shard 1; shard 1's observations are offset by 100.
