@@ -54,8 +54,7 @@ learner:
   min_demo_fraction: 0.0
   pretrain: {steps: 0, actor: false}
   bc: {weight: 0.0, q_filter: false}
-  # Clipped double-Q and target smoothing: with plain critics Q rises without a single insertion
-  # (overestimation from the demonstration pretraining).
+  # Clipped double-Q and target smoothing, as DDPGfD has them.
   td3: {twin_critics: true, target_noise: 0.2, noise_clip: 0.5, policy_delay: 2}
   publish_every: 100
   checkpoint: {every_s: 30}

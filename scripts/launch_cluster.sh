@@ -201,6 +201,18 @@ check_started() {  # key: fail the launch if the component died at start
     exit 1
   fi
 }
+# An imitator's run ends with its learner: its last policy is scored before everything stops
+# (the evaluator scores the newest weights whenever it is free, so it may still be on an older one).
+wait_final_evaluation() {
+  local v t=$SECONDS
+  v=$(grep -o "policy v[0-9]*" "${logs[learner]}" 2>/dev/null | tail -n 1 | sed 's/policy v//')
+  [ -n "$v" ] || return 0
+  while [ $((SECONDS - t)) -lt 60 ] && alive evaluator; do
+    grep -q "evaluation of policy v$v " "${logs[evaluator]}" 2>/dev/null && return 0
+    sleep 0.5
+  done
+  echo "apprentice: warning: the evaluator did not score the final policy v$v" >&2
+}
 stop_all() {
   stopping=1
   "$BIN/apprentice-ctl" --run "$name" checkpoint --timeout 3 >/dev/null 2>&1 || true
@@ -267,9 +279,11 @@ if [ "$with_discriminator" = 1 ]; then
   start_role discriminator $(resume_flags discriminator)
   check_started discriminator 1
 fi
+# An imitator may finish within seconds: its evaluator must be listening before the first weights.
+[ "$algorithm" = bc ] && start_role evaluator
 start_role learner $(resume_flags learner)
 check_started learner 1
-start_role evaluator
+[ "$algorithm" = bc ] || start_role evaluator
 start_actor() {  # index [--resume]: actor i runs on core i / actors_per_core
   local i=$1; shift
   # Its step counters outlive it (--counters); a restarted actor goes on from them (--resume).
@@ -279,7 +293,9 @@ start_actor() {  # index [--resume]: actor i runs on core i / actors_per_core
 }
 for ((i = 0; i < num_actors; i++)); do start_actor "$i" $([ -n "$resume" ] && echo --resume); done
 check_started evaluator 1
-if [ -n "$hosts" ]; then
+if [ -n "$hosts" ] && [ "$num_actors" = 0 ]; then
+  echo "apprentice: $algorithm runs no actors; none started on the hosts of $hosts"
+elif [ -n "$hosts" ]; then
   # Remote actors need only the run name: they read the config from the run config topic.
   read -r -a ssh_options <<<"${APPRENTICE_SSH_OPTIONS:-}"
   # An ssh client outlives a launcher killed with -9 unless told otherwise: it gets SIGTERM
@@ -365,6 +381,7 @@ while :; do
       reason="stopped by a stop command from sender $stopper (the ${roles[$key]} obeyed it)"; break 2
     fi
     if [ "$key" = learner ] && [ "$code" = 0 ]; then
+      [ "$algorithm" = bc ] && wait_final_evaluation
       reason="the learner finished (learner.max_updates, or a stop command)"; break 2
     fi
     failed=$((${failures[$key]:-0} + 1))

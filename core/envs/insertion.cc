@@ -22,7 +22,7 @@ struct Ranges {
   double joint, goal, yaw;
 };
 constexpr Ranges kStandardRanges{0.02, 0.02, 0.0};
-constexpr Ranges kHardRanges{0.10, 0.06, 0.3};
+constexpr Ranges kHardRanges{0.10, 0.06, 0.0};
 
 constexpr const char* kJointNames[InsertionEnv::kJoints] = {"j1", "j2", "j3", "j4",
                                                             "j5", "j6", "j7"};
@@ -56,7 +56,7 @@ InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedM
           {"fixture position noise: U(±this) m in x and y (-hard tasks: 0.06)", 0})),
       goal_yaw_noise_(config.Get<double>(
           "goal_yaw_noise", (variant == Variant::kHard ? kHardRanges : kStandardRanges).yaw,
-          {"fixture yaw noise: U(±this) rad about the vertical (-hard tasks: 0.3)", 0})),
+          {"fixture yaw noise: U(±this) rad about the vertical (not observed)", 0})),
       terminate_on_success_(
           config.Get<bool>("terminate_on_success", true, {"end the episode at success"})) {
   const mjModel* m = this->model();

@@ -14,13 +14,14 @@
 // (reward of the -shaped tasks, dense_reward of all): −‖tip − goal‖ − 0.05·alignment error + 1
 // on success, where alignment error = 1 − z·z_goal (+ 1 − |x·x_goal| for the clip).
 // Reset: the "home" keyframe (tool down above the fixture) + U(±joint_noise) on each joint; the
-// fixture (a mocap body) moves by U(±goal_noise) in x and y and turns by U(±goal_yaw_noise) about
-// the vertical. 250 steps. Two variants of each task span a range of exploration difficulty (the
-// DDPGfD paper's four insertion tasks):
-//   standard (peg-insertion, clip-insertion):        joint 0.02 rad, goal 0.02 m, yaw 0
-//   hard (peg-insertion-hard, clip-insertion-hard): joint 0.10 rad, goal 0.06 m, yaw 0.3 rad
-// The hard variants start the tool up to ~6 cm and several degrees further from a hole that can
-// sit anywhere in a 12 cm square; every range can be overridden (task.joint_noise, ...).
+// fixture (a mocap body) moves by U(±goal_noise) in x and y. 250 steps. Two variants of each task
+// span a range of exploration difficulty (the DDPGfD paper's four insertion tasks):
+//   standard (peg-insertion, clip-insertion):        joint ±0.02 rad, fixture ±0.02 m
+//   hard (peg-insertion-hard, clip-insertion-hard): joint ±0.10 rad, fixture ±0.06 m
+// The hard variants start the tool further from a hole that can sit anywhere in a 12 cm square.
+// goal_yaw_noise (default 0) also turns the fixture by U(±goal_yaw_noise) about the vertical; the
+// observation does not carry the goal's orientation, so beyond the clip's play in its slot
+// (about ±0.17 rad) the clip task is no longer fully observable.
 // Needs joints j1..j7 driven by actuators 0..6 in that order, sites tool_tip and goal, and a
 // mocap body "fixture".
 #pragma once

@@ -15,7 +15,7 @@
 #          seeds=2 steps=24000 learner_updates_per_s=.. nets_bench_ddpg_updates_per_s=.. learner_vs_nets_bench=..
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-build=${BUILD_DIR:-build}
+build=build  # the launcher and the harness run build/bin
 cmake --build "$build" -j2 --target apprentice-learner apprentice-actor apprentice-replay-server \
   apprentice-monitor apprentice-ctl apprentice-demos nets_bench >/dev/null
 # The learner's update alone, on the same shapes, before anything else of this script runs.
@@ -27,15 +27,16 @@ rm -rf "$out" runs/bench-ddpgfd-*
 mkdir -p "$out"
 cp scripts/bench/ddpgfd-smoke.tsv "$out/protocol.tsv"
 scripts/reproduce.sh bench-ddpgfd --out "$out"
-success=$(python3 scripts/reproduce/report.py bench-ddpgfd --out "$out" --summary --summary-field eval_success | grep '^final ')
-returns=$(python3 scripts/reproduce/report.py bench-ddpgfd --out "$out" --summary | grep '^final ')
+success=$(python3 scripts/reproduce/report.py bench-ddpgfd --out "$out" --summary --summary-field eval_success | grep '^final ' || true)
+returns=$(python3 scripts/reproduce/report.py bench-ddpgfd --out "$out" --summary | grep '^final ' || true)
 echo "final success: $success"
 echo "final return: $returns"
 value() { awk -v m="$1" '$3 == m { print $4 }' <<<"$2"; }
-# Mean learner updates/s over the DDPGfD runs' monitor rows once training runs.
+# Mean learner updates/s over the DDPGfD runs' monitor rows once training runs (past the 2000
+# pretraining updates of configs/insertion-ddpgfd.yaml, which the rate limiter does not hold).
 ups=$(cat runs/bench-ddpgfd-peg-insertion-ddpgfd-s*/monitor.csv 2>/dev/null | awk -F, '
-  /^wall_s/ { for (i = 1; i <= NF; i++) if ($i == "updates_per_s") c = i; next }
-  c && $c > 0 { s += $c; n++ } END { printf "%.1f", n ? s / n : 0 }')
+  /^wall_s/ { for (i = 1; i <= NF; i++) { if ($i == "updates_per_s") c = i; if ($i == "learner_updates") u = i }; next }
+  c && u && $u > 2500 && $c > 0 { s += $c; n++ } END { printf "%.1f", n ? s / n : 0 }' || true)
 vs=$(awk -v u="$ups" -v b="${nb:-0}" 'BEGIN { if (b > 0 && u > 0) printf "%.2f", u / b; else print "nan" }')
 echo "learner updates/s in the DDPGfD runs: $ups; nets_bench DDPG update alone on the same shapes: ${nb:-nan} (ratio $vs)"
 echo "curves: $out/peg-insertion.png; table: $out/README.md"

@@ -153,6 +153,8 @@ def write_report(study, out, protocol_rows):
             paths = sorted((out / task).glob(f"{r['method']}-s*.csv"),
                            key=lambda p: int(re.search(r"-s(\d+)\.csv$", p.name).group(1)))
             runs_of[r["method"]] = [(p, x) for p, x in ((p, read_run(p)) for p in paths) if x]
+        # Tasks whose evaluations report success (a demonstration's success is read from how its
+        # episodes end, which only means success on such tasks: a Hopper that falls terminates too).
         has_success = any(x["eval_success"] > 0 for runs in runs_of.values()
                           for _, run in runs for x in run)
         facts = []

@@ -191,25 +191,35 @@ TEST(InsertionTest, HardVariantsRandomiseWiderAndTheScriptStillInserts) {
   EXPECT_EQ(hard.spec().name, "clip-insertion-hard");
   std::vector<float> obs(26);
   standard.Reset(1, obs);
-  const Pose centre = standard.GoalPose();  // yaw of the standard task never changes
-  double widest = 0, widest_yaw = 0;
+  const Pose centre = standard.GoalPose();
+  double widest = 0;
   for (uint64_t seed = 1; seed <= 30; ++seed) {
     hard.Reset(seed, obs);
     const Pose goal = hard.GoalPose();
     for (int k = 0; k < 2; ++k) {
+      // The standard task's fixture is itself shifted by up to 0.02 m from the model's position.
       EXPECT_LE(std::abs(goal.pos[k] - centre.pos[k]), 0.02 + 0.06 + 1e-9);
     }
-    // The standard task's fixture is itself shifted by up to 0.02 m from the model's position.
     widest = std::max(widest, std::abs(goal.pos[0] - centre.pos[0]));
-    // Angle between the two goal frames: the turn about the vertical.
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(goal.quat[k], centre.quat[k], 1e-9) << "no yaw by default";
+  }
+  EXPECT_GT(widest, 0.04) << "the hard variant's hole stays within the standard range";
+
+  // goal_yaw_noise turns the fixture about the vertical, within its range.
+  InsertionEnv turned(InsertionEnv::Kind::kClip, false,
+                      Config::FromString("goal_yaw_noise: 0.3\n", "test.yaml"),
+                      InsertionEnv::Variant::kHard);
+  double widest_yaw = 0;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    turned.Reset(seed, obs);
+    const Pose goal = turned.GoalPose();
     const double dot = std::abs(goal.quat[0] * centre.quat[0] + goal.quat[1] * centre.quat[1] +
                                 goal.quat[2] * centre.quat[2] + goal.quat[3] * centre.quat[3]);
     const double angle = 2 * std::acos(std::min(1.0, dot));
     EXPECT_LE(angle, 0.3 + 1e-6) << "seed " << seed;
     widest_yaw = std::max(widest_yaw, angle);
   }
-  EXPECT_GT(widest, 0.04) << "the hard variant's hole stays within the standard range";
-  EXPECT_GT(widest_yaw, 0.15) << "the hard variant's slot never turns";
+  EXPECT_GT(widest_yaw, 0.15) << "goal_yaw_noise never turns the slot";
 
   InsertionEnv peg(InsertionEnv::Kind::kPeg, false, Config(), InsertionEnv::Variant::kHard);
   EXPECT_EQ(peg.spec().name, "peg-insertion-hard");
