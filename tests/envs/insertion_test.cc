@@ -201,7 +201,8 @@ TEST(InsertionTest, HardVariantsRandomiseWiderAndTheScriptStillInserts) {
       EXPECT_LE(std::abs(goal.pos[k] - centre.pos[k]), 0.02 + 0.06 + 1e-9);
     }
     widest = std::max(widest, std::abs(goal.pos[0] - centre.pos[0]));
-    for (int k = 0; k < 4; ++k) EXPECT_NEAR(goal.quat[k], centre.quat[k], 1e-9) << "no yaw by default";
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(goal.quat[k], centre.quat[k], 1e-9) << "no yaw by default";
   }
   EXPECT_GT(widest, 0.04) << "the hard variant's hole stays within the standard range";
 
