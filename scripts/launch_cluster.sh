@@ -475,8 +475,9 @@ stop_all
 status=0
 [[ "$reason" == failed* ]] && status=1
 echo "RESULT launch run=$name algorithm=$algorithm eval_return=$(col eval_return) best_eval_return=$(best_eval) env_steps=$(col env_steps) trained_env_steps=$data_steps learner_updates=$(col learner_updates) wall_s=$((SECONDS - start_time)) restarts=$restarts status=$reason"
-# The demonstrations' level as lines: their mean dense return and, where success ends an episode
-# (insertion, MountainCar, Reacher), the share of them that succeeded.
+# The demonstrations' level as lines: their mean dense return and, on a task whose evaluations
+# report success (insertion, MountainCar, Reacher: success ends the episode), the share of them
+# that succeeded (a Hopper that falls terminates too, so the run's own success rate decides).
 references=()
 demos_path=$(plan_value demos.path) demo_episodes=$(plan_value demos.episodes)
 if [ -n "$demos_path" ] && [ -f "$demos_path" ]; then
@@ -484,11 +485,16 @@ if [ -n "$demos_path" ] && [ -f "$demos_path" ]; then
     /^ *[0-9]+ +[0-9]+ +[a-z]+ +-?[0-9.]+ +-?[0-9.]+ *$/ { if (n > 0 && k >= n) next; k++; r += $4; if ($3 == "terminated" && $5 > 0) s++ }
     END { if (k) printf "%.4g %.4g\n", r / k, s / k }') || true
   [ -n "${demo_return:-}" ] && references+=(--reference "eval_return:demonstrations=$demo_return")
-  awk -v s="${demo_success:-0}" 'BEGIN { exit !(s > 0) }' && references+=(--reference "eval_success:demonstrations=$demo_success")
+  awk -v s="${demo_success:-0}" 'BEGIN { exit !(s > 0) }' || demo_success=""
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "eval_success") c = i; next }
+           c && $c > 0 { found = 1 } END { exit !found }' "$monitor_csv" 2>/dev/null || demo_success=""
+  [ -n "${demo_success:-}" ] && references+=(--reference "eval_success:demonstrations=$demo_success")
 fi
 if "$BIN/apprentice-monitor" plot --csv "$monitor_csv" --label "$name" --field eval_return --field train_return \
     --field eval_success "${references[@]}" --out "$run_dir/curves.png" >>"$run_dir/logs/monitor.log" 2>&1; then
-  echo "apprentice: curves in $run_dir/curves.png"
+  level=""
+  [ -n "${demo_return:-}" ] && level=" (dashed: the demonstrations' return $demo_return${demo_success:+, success $demo_success})"
+  echo "apprentice: curves in $run_dir/curves.png$level"
 else
   echo "apprentice: no curves drawn (see $run_dir/logs/monitor.log)"
 fi

@@ -92,6 +92,10 @@ if [ -n "$demo_steps" ]; then
   [ "${demos_held%.*}" = "$demo_steps" ] || fail "the replay holds $demos_held demonstration steps, the file has $demo_steps"
 fi
 [ "$(col learner_updates | cut -d. -f1)" -gt 0 ] || fail "no learner updates after the restarts"
+# The curves carry the demonstrations' level (their mean dense return over the file's episodes).
+demo_return=$(build/bin/apprentice-demos info demos/inverted-pendulum-sparse2.h5 2>/dev/null | awk '/^mean dense return:/ { printf "%.4g", $4 }')
+grep -qF "curves in runs/$name/curves.png (dashed: the demonstrations' return $demo_return" "$log" ||
+  fail "the curves do not show the demonstrations' return $demo_return"
 sleep 1
 stray=$(pgrep -f -- "run.name=$name|--run $name( |\$)" || true)
 [ -z "$stray" ] || fail "processes left behind: $(ps -o pid,args -p $stray | tail -n +2)"
