@@ -102,7 +102,10 @@ void DrawPanel(cv::Mat& canvas, const Panel& panel) {
   }
   for (size_t k = 0; k < panel.references.size(); ++k) {
     const auto& r = panel.references[k];
-    const cv::Scalar colour(90, 90, 90);
+    // Dashed, in muted colours of their own (BGR), so two levels on one panel stay apart.
+    static const cv::Scalar kReferenceColours[] = {
+        {90, 90, 90}, {40, 40, 170}, {40, 130, 40}, {150, 60, 130}, {20, 120, 190}};
+    const cv::Scalar colour = kReferenceColours[k % std::size(kReferenceColours)];
     DashedLine(canvas, left, w - right, py(r.y), colour);
     DashedLine(canvas, left + 10, left + 30, legend_y - 4, colour);
     cv::putText(canvas, r.name, {left + 36, legend_y}, font, 0.42, black, 1, cv::LINE_AA);
