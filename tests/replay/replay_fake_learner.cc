@@ -64,8 +64,17 @@ class Learner {
     req.timeout_ms = timeout_ms;
     requests_.Write(req);
     const auto deadline = std::chrono::steady_clock::now() + 20s;
+    // A request the server dropped gets no reply: e.g. one sent before the server saw the
+    // previous fake learner (the same sender id, pinned) leave. Sent again after the server's
+    // hold time and 3 s more, as the learner's sample client gives a lost request up.
+    const auto resend_every = std::chrono::milliseconds(timeout_ms) + 3s;
+    auto resend_at = std::chrono::steady_clock::now() + resend_every;
     std::optional<Reply> got;
     while (!got && std::chrono::steady_clock::now() < deadline) {
+      if (std::chrono::steady_clock::now() >= resend_at) {
+        requests_.Write(req);
+        resend_at += resend_every;
+      }
       if (!replies_.Wait(100ms)) continue;
       replies_.Take([&](const dds::SampleReply& s) {
         if (s.request_id != req.request_id || dds::GetString(s.requester_id) != node_.sender_id()) {
