@@ -23,6 +23,9 @@ struct Ranges {
 };
 constexpr Ranges kStandardRanges{0.02, 0.02, 0.0};
 constexpr Ranges kHardRanges{0.10, 0.06, 0.0};
+constexpr Ranges RangesOf(InsertionEnv::Variant v) {
+  return v == InsertionEnv::Variant::kHard ? kHardRanges : kStandardRanges;
+}
 
 constexpr const char* kJointNames[InsertionEnv::kJoints] = {"j1", "j2", "j3", "j4",
                                                             "j5", "j6", "j7"};
@@ -49,13 +52,13 @@ InsertionEnv::InsertionEnv(Kind kind, bool shaped, const Config& config, LoadedM
       max_step_(config.Get<double>("max_target_step", 0.03,
                                    {"largest end-effector target step per action (m)", 0})),
       joint_noise_(config.Get<double>(
-          "joint_noise", (variant == Variant::kHard ? kHardRanges : kStandardRanges).joint,
+          "joint_noise", RangesOf(variant).joint,
           {"initial joint noise: U(±this) rad on each joint (-hard tasks: 0.1)", 0})),
       goal_noise_(config.Get<double>(
-          "goal_noise", (variant == Variant::kHard ? kHardRanges : kStandardRanges).goal,
+          "goal_noise", RangesOf(variant).goal,
           {"fixture position noise: U(±this) m in x and y (-hard tasks: 0.06)", 0})),
       goal_yaw_noise_(config.Get<double>(
-          "goal_yaw_noise", (variant == Variant::kHard ? kHardRanges : kStandardRanges).yaw,
+          "goal_yaw_noise", RangesOf(variant).yaw,
           {"fixture yaw noise: U(±this) rad about the vertical (not observed)", 0})),
       terminate_on_success_(
           config.Get<bool>("terminate_on_success", true, {"end the episode at success"})) {
