@@ -9,9 +9,10 @@
 #   1. The launcher starts the remote actors through ssh (DDS Security on, the default with
 #      --hosts); the run trains: the remote actors' steps reach the replay server and they act
 #      with the learner's weights; at the time budget the launcher stops them.
-# Passes when that holds and nothing is left behind: no apprentice process in any namespace, no
-# sshd once the test stops its own, every namespace removed. (A launcher killed with -9 is not
-# covered: in this setup remote actors or the local monitor were seen to outlive it.)
+#   2. The launcher is killed with -9 while it trains: within 30 s no apprentice process is left
+#      on any host.
+# Passes when both hold and nothing is left behind: no apprentice process in any namespace, no
+# sshd once the test stops its own, every namespace removed.
 #   multihost_netns_test.sh BIN_DIR
 # Exit 0 pass, 1 fail, 77 skipped (not root, or network namespaces cannot be made here).
 set -uo pipefail
@@ -97,7 +98,9 @@ replay:
 learner: {batch_size: 32, publish_every: 20, critic: {hidden: [32, 32]}}
 YAML
 launch() {  # name seconds log: the launcher on host 1, in the background ($launcher)
-  in_host 1 env -u APPRENTICE_DDS_SECURITY -u APPRENTICE_DDS_IDENTITY REMOTE_CYCLONEDDS_URI="file://$tmp/dds.xml" \
+  # One simple command, so $! is the launcher itself (ip and env exec it), not a subshell.
+  ip netns exec "${hosts[0]}" env -u APPRENTICE_DDS_SECURITY -u APPRENTICE_DDS_IDENTITY \
+    CYCLONEDDS_URI="file://$tmp/dds.xml" REMOTE_CYCLONEDDS_URI="file://$tmp/dds.xml" \
     "$root/scripts/launch_cluster.sh" --no-setup --no-video --quiet --config "$tmp/config.yaml" --name "$1" \
     --cores 1 --hosts "$tmp/hosts" --seconds "$2" >"$3" 2>&1 &
   launcher=$!
@@ -135,6 +138,29 @@ done
 echo "run over ssh: $updates learner updates, remote actors stopped with the launcher"
 
 
+# 2. The launcher killed with -9: no process may outlive it, on any host (the local ones get
+#    their parent-death signal; the remote actors lose their ssh session).
+launch "$name-kill" 120 "$tmp/launch-kill.log"
+started=0
+for _ in $(seq 120); do
+  [ -n "$(apprentice_in "${hosts[1]}")" ] && [ -n "$(apprentice_in "${hosts[2]}")" ] && { started=1; break; }
+  sleep 0.5
+done
+[ "$started" = 1 ] || fail "the second launch started no remote actor"
+sleep 3
+tr '\0' ' ' <"/proc/$launcher/cmdline" 2>/dev/null | grep -q "scripts/launch_cluster.sh " ||
+  fail "pid $launcher is not the launcher: $(tr '\0' ' ' <"/proc/$launcher/cmdline" 2>/dev/null)"
+kill -KILL "$launcher"
+wait "$launcher" 2>/dev/null
+launcher=""
+gone=0
+for _ in $(seq 60); do
+  [ -z "$(apprentice_in "${hosts[0]}")$(apprentice_in "${hosts[1]}")$(apprentice_in "${hosts[2]}")" ] && { gone=1; break; }
+  sleep 0.5
+done
+[ "$gone" = 1 ] || fail "30 s after kill -9 of the launcher, still running: host 1: $(apprentice_in "${hosts[0]}"); host 2: $(apprentice_in "${hosts[1]}"); host 3: $(apprentice_in "${hosts[2]}")"
+echo "launcher killed with -9: every process on every host stopped"
+
 # Nothing left: the test's sshds stop, then the namespaces go.
 for i in 2 3; do kill -TERM "$(cat "$tmp/ssh/sshd.${hosts[$((i - 1))]}.pid")" 2>/dev/null; done
 sleep 1
@@ -146,4 +172,4 @@ netns_teardown "${hosts[@]}" "$switch"
 for ns in "${hosts[@]}" "$switch"; do
   ip netns list | grep -qw "$ns" && fail "namespace $ns was not removed"
 done
-echo "PASS: launch over ssh to 2 namespace hosts trained and stopped; no sshd, no namespace left"
+echo "PASS: launch over ssh to 2 namespace hosts trained and stopped, also after kill -9 of the launcher; no sshd, no namespace left"
