@@ -140,7 +140,9 @@ def write_report(study, out, protocol_rows):
              "from the per-run CSVs in this folder; do not edit by hand. Protocol: "
              "`protocol.tsv` (config, env-step budget, evaluation every E env steps with N "
              "deterministic, fixed-seed episodes, seeds, demonstrations). Final = mean of a run's "
-             f"last {FINAL_EVALUATIONS} evaluations, then mean ± std over seeds. Returns are dense.",
+             f"last {FINAL_EVALUATIONS} evaluations, then mean ± std over seeds. \"First reaches X\": "
+             "the first evaluation at or above X, as the median over the seeds that got there "
+             "(how many did in brackets). Returns are dense.",
              ""]
     for task in tasks:
         rows = [r for r in protocol_rows if r["task"] == task]
