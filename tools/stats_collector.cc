@@ -229,7 +229,7 @@ void StatsCollector::Poll() {
   });
 }
 
-MonitorRow StatsCollector::Row(double wall_s) const {
+MonitorRow StatsCollector::Row(double wall_s) {
   MonitorRow row = latest_;
   row.wall_s = wall_s;
   row.actor_steps_acked = 0;
@@ -248,6 +248,8 @@ MonitorRow StatsCollector::Row(double wall_s) const {
     row.env_steps_per_s += a.rate;
     ++row.actors;
   }
+  const double windowed = env_steps_rate_.Add(wall_s, row.env_steps);
+  if (windowed >= 0) row.env_steps_per_s = windowed;
   row.train_return = Mean(train_returns_);
   row.train_sparse_return = Mean(train_sparse_);
   row.eval_return = Mean(eval_returns_);

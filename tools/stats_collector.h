@@ -14,12 +14,15 @@
 #include "core/dds/reader.h"
 #include "core/dds/validation.h"
 #include "tools/stats_recorder.h"
+#include "tools/window_rate.h"
 
 namespace apprentice::tools {
 
 struct MonitorRow {
   double wall_s = 0;
   uint64_t env_steps = 0;  // sum over training actors, restarts included (never decreases)
+  // The rate of env_steps over the last 10 s of rows (the actors' own rates, summed, until the
+  // rows span 1 s).
   double env_steps_per_s = 0;
   int actors = 0;
   uint64_t actor_policy_version = 0;  // oldest policy version any training actor acts with
@@ -91,7 +94,8 @@ class StatsCollector {
   explicit StatsCollector(dds::Node& node, size_t window = 10);
   // Takes whatever arrived; never blocks.
   void Poll();
-  MonitorRow Row(double wall_s) const;
+  // One row at wall_s (seconds, non-decreasing from call to call: rates are taken over rows).
+  MonitorRow Row(double wall_s);
   bool seen_learner() const { return seen_learner_; }
   // From now on every valid sample Poll() takes is also written to recorder (all fields, extras
   // included), stamped with seconds since start. nullptr stops recording.
@@ -130,6 +134,7 @@ class StatsCollector {
     uint64_t rejects;
   };
   std::map<std::string, ActorState> actor_state_;
+  WindowRate env_steps_rate_;
   // The newest figures of each replay server (one per shard, by sender id): rows show their sum.
   struct ReplayState {
     uint64_t size, demo_count, inserts, rejects, rejected_steps, lost;

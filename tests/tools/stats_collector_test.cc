@@ -65,6 +65,26 @@ TEST(StepAccountingTest, WarnsOnlyBeyondWhatTransitExplains) {
   EXPECT_FALSE(UnaccountedBeyondTransit(r));
 }
 
+TEST(WindowRateTest, ASteadyRateFromBurstyReadings) {
+  WindowRate rate(10.0);
+  EXPECT_LT(rate.Add(0.0, 0), 0);    // one reading: no rate yet
+  EXPECT_LT(rate.Add(0.5, 400), 0);  // under 1 s: too little to say
+  // A rate-limited run: 400 steps in every third 1-s interval, none in the others.
+  uint64_t count = 400;
+  double last = -1;
+  for (int i = 1; i <= 30; ++i) {
+    if (i % 3 == 0) count += 400;
+    last = rate.Add(static_cast<double>(i), count);
+    ASSERT_GE(last, 0) << "at " << i << " s";
+  }
+  // Over the last 10 s (20..30): 3 or 4 bursts, never 0 and never 400.
+  EXPECT_GT(last, 100.0);
+  EXPECT_LT(last, 170.0);
+  // The window forgets: the counter stops, and after 10 s the rate is 0.
+  for (int i = 31; i <= 41; ++i) last = rate.Add(static_cast<double>(i), count);
+  EXPECT_DOUBLE_EQ(last, 0.0);
+}
+
 // Waits until the collector's row satisfies pred (the samples travel over DDS).
 template <typename Pred>
 MonitorRow PollUntil(StatsCollector& collector, Pred pred) {
