@@ -116,12 +116,21 @@ def plot(task, runs, out, references, fields):
     return True
 
 
+def run_csvs(folder, method):
+    """The per-seed CSVs of one method, by seed: <method>-s<seed>.csv exactly (ddpg's glob would
+    also take ddpg-shaped-s1.csv)."""
+    pattern = re.compile(re.escape(method) + r"-s(\d+)\.csv$")
+    found = [(int(m.group(1)), p) for p in Path(folder).glob(f"{method}-s*.csv")
+             if (m := pattern.fullmatch(p.name))]
+    return [p for _, p in sorted(found)]
+
+
 def summary(out, protocol_rows, field="eval_return"):
     """(task, method) -> (final mean, final std, runs) of the final `field` over seeds."""
     result = {}
     for r in protocol_rows:
         finals = [final_of(x, field) for x in
-                  (read_run(p) for p in (Path(out) / r["task"]).glob(f"{r['method']}-s*.csv")) if x]
+                  (read_run(p) for p in run_csvs(Path(out) / r["task"], r["method"])) if x]
         if finals:
             std = statistics.stdev(finals) if len(finals) > 1 else 0.0
             result[(r["task"], r["method"])] = (statistics.mean(finals), std, len(finals))
@@ -152,8 +161,7 @@ def write_report(study, out, protocol_rows):
         lines += [f"## {task}", ""]
         runs_of = {}
         for r in rows:
-            paths = sorted((out / task).glob(f"{r['method']}-s*.csv"),
-                           key=lambda p: int(re.search(r"-s(\d+)\.csv$", p.name).group(1)))
+            paths = run_csvs(out / task, r["method"])
             runs_of[r["method"]] = [(p, x) for p, x in ((p, read_run(p)) for p in paths) if x]
         # Tasks whose evaluations report success (a demonstration's success is read from how its
         # episodes end, which only means success on such tasks: a Hopper that falls terminates too).

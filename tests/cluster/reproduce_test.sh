@@ -5,7 +5,8 @@
 # cadence (the first at 0 env steps, then at or after each multiple of E, none past the budget);
 # the report is generated from the CSVs (table row, curves PNG); a supervised imitator (BC) runs
 # to its iteration budget without env steps, every published policy scored, and is reported as a
-# level; a finished protocol runs nothing again; a bad protocol names its file, line and field.
+# level; a CSV of another method whose name starts with this one's is not taken for one of its
+# seeds; a finished protocol runs nothing again; a bad protocol names its file, line and field.
 #   reproduce_test.sh SOURCE_DIR
 set -uo pipefail
 cd "$1"
@@ -77,9 +78,12 @@ assert versions == sorted(versions) and len(set(versions)) == len(versions), ver
 PY
 grep -q "^| bc | 1 of 1 | none (imitator) | " "$out/README.md" || fail "the report has no imitator row: $(cat "$out/README.md")"
 
+# Another method whose name starts with this one's (ddpg, ddpg-shaped) is not counted as its seed.
+cp "$csv" "$out/inverted-double-pendulum-sparse4/ppo-shaped-s1.csv"
 # Done runs are not run again; the report regenerates from the CSVs alone.
 scripts/reproduce.sh "$study" --out "$out" >"$log" 2>&1 || fail "a finished protocol failed"
 grep -q "2 done, 0 to run" "$log" || fail "a finished protocol ran again"
+grep -q "^| ppo | 1 of 1 | " "$out/README.md" || fail "another method's CSV counted as a ppo seed: $(grep '^| ppo' "$out/README.md")"
 
 # A bad protocol: file, line and field named, exit 2.
 printf 'inverted-double-pendulum-sparse4\tppo\tconfigs/inverted-double-pendulum-sparse4-ppo.yaml\tmany\t1\t1\t1\t-\t0\t-\n' >>"$out/protocol.tsv"
