@@ -50,15 +50,18 @@ DdpgfdAgent::DdpgfdAgent(const DdpgfdSettings& settings, const policy::PolicyCon
       critic_opt_(critic_.parameters().layout(), AdamFor(settings.critic_lr)),
       critic2_opt_(critic2_.parameters().layout(), AdamFor(settings.critic_lr)),
       normaliser_(policy_config.deterministic.obs_dim),
-      rng_(seed * 7919 + 17) {}
+      rng_(seed * 7919 + 17) {
+  if (settings.td3.twin_critics && settings.parallel_critics)
+    side_ = std::make_unique<SideThread>();
+}
 
-void DdpgfdAgent::CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets::MatrixRef& obs0,
-                             bool with_n, bool record) {
+bool DdpgfdAgent::CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets::MatrixRef& obs0,
+                             bool with_n, bool record, nets::RowVector& dq) {
   const int64_t B = obs0.cols();
   const float lambda_n = with_n ? settings_.lambda_n : 0.0f;
   critic.parameters().ZeroGrad();
   const nets::ConstRowVectorMap q = critic.Forward(obs0, act0_);
-  dq_.resize(B);
+  dq.resize(B);
   double loss1 = 0, lossn = 0, abs_td = 0, q_sum = 0;
   if (record) delta_sq_.resize(B);
   for (int64_t b = 0; b < B; ++b) {
@@ -67,7 +70,7 @@ void DdpgfdAgent::CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets:
     const float dn = with_n ? q[b] - yn_[b] : 0.0f;
     loss1 += double{w} * d1 * d1;
     lossn += double{w} * dn * dn;
-    dq_[b] = 2.0f * w * (d1 + lambda_n * dn) / static_cast<float>(B);
+    dq[b] = 2.0f * w * (d1 + lambda_n * dn) / static_cast<float>(B);
     if (record) {
       delta_sq_[b] = d1 * d1 + lambda_n * dn * dn;
       abs_td += std::abs(d1);
@@ -83,11 +86,8 @@ void DdpgfdAgent::CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets:
     report_.mean_abs_td = abs_td / static_cast<double>(B);
     report_.mean_q = q_sum / static_cast<double>(B);
   }
-  if (!std::isfinite(loss1) || !std::isfinite(lossn)) {
-    report_.finite = false;
-    return;
-  }
-  critic.Backward(dq_, nets::GradMode::kParams);
+  if (!std::isfinite(loss1) || !std::isfinite(lossn)) return false;
+  critic.Backward(dq, nets::GradMode::kParams);
   double l2 = 0;
   if (settings_.critic_l2 > 0)
     l2 = nets::AddL2Regularisation(critic.parameters(), settings_.critic_l2);
@@ -100,6 +100,7 @@ void DdpgfdAgent::CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets:
     report_.critic_loss = loss1 + lambda_n * lossn + l2;
     report_.critic_grad_norm = norm;
   }
+  return true;
 }
 
 const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, UpdateMode mode) {
@@ -130,20 +131,44 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
   if (settings_.td3.target_noise > 0)
     SmoothTargetActions(a_next_, policy_.action_low(), policy_.action_high(),
                         settings_.td3.target_noise, settings_.td3.noise_clip, rng_);
+  // Critic 2's share runs on the side thread where there is one; every job is waited for before
+  // this function goes on (or leaves by an exception: the guard waits).
+  struct WaitOnExit {
+    SideThread* side;
+    ~WaitOnExit() {
+      if (side == nullptr) return;
+      try {
+        side->Wait();
+      } catch (...) {  // the first error is already on its way
+      }
+    }
+  } wait_on_exit{side_.get()};
+  if (twin && side_) side_->Start([&] { q2_ = target_critic2_.Forward(next, a_next_); });
   q_next_ = target_critic_.Forward(next, a_next_);
   if (twin) {
-    q2_ = target_critic2_.Forward(next, a_next_);
+    if (side_)
+      side_->Wait();
+    else
+      q2_ = target_critic2_.Forward(next, a_next_);
     q_next_ = q_next_.cwiseMin(q2_);
   }
   ComputeTargets(batch, rewards_, settings_.gamma, with_n, q_next_, y1_, yn_);
 
-  // 2. Critic step(s).
-  CriticStep(critic_, critic_opt_, obs0, with_n, true);
-  if (!report_.finite) {
+  // 2. Critic step(s). In parallel, critic 2 steps whenever its own loss is finite; one after the
+  // other, not at all when critic 1's is not (an update with a non-finite loss is a fault either
+  // way: the learner counts it and warns).
+  bool finite2 = true;
+  if (twin && side_)
+    side_->Start([&] { finite2 = CriticStep(critic2_, critic2_opt_, obs0, with_n, false, dq2_); });
+  const bool finite1 = CriticStep(critic_, critic_opt_, obs0, with_n, true, dq_);
+  if (twin && side_) side_->Wait();
+  if (!finite1) {
+    report_.finite = false;
     priorities_.clear();
     return report_;
   }
-  if (twin) CriticStep(critic2_, critic2_opt_, obs0, with_n, false);
+  if (twin && !side_) finite2 = CriticStep(critic2_, critic2_opt_, obs0, with_n, false, dq2_);
+  if (!finite2) report_.finite = false;
 
   // 3. Actor pass: Q(s, π(s)) and its action gradient for every sample; for BC also Q(s, a_demo)
   // of the demonstrations, in the same forward pass (the same critic judges both).

@@ -20,9 +20,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <random>
 #include <vector>
 
+#include "core/common/side_thread.h"
 #include "core/nets/critic.h"
 #include "core/nets/deterministic_policy.h"
 #include "core/nets/normaliser.h"
@@ -95,8 +97,11 @@ class DdpgfdAgent {
   void Load(const CheckpointReader& r);
 
  private:
-  void CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets::MatrixRef& obs0, bool with_n,
-                  bool record);
+  // One critic's regression step on the targets y1_/yn_; dq is its own scratch (the twin critics
+  // may step at once). record: this is critic 1, whose TD errors, Q values and losses the report
+  // and the priorities take. Returns false (and takes no step) on a non-finite loss.
+  bool CriticStep(nets::QCritic& critic, nets::Adam& opt, const nets::MatrixRef& obs0, bool with_n,
+                  bool record, nets::RowVector& dq);
 
   DdpgfdSettings settings_;
   bool normalise_ = false;
@@ -108,10 +113,14 @@ class DdpgfdAgent {
   RewardRewriter rewriter_;
   uint64_t updates_ = 0, actor_updates_ = 0;
   UpdateReport report_;
+  // With twin critics and settings.parallel_critics: critic 2's share of every update (its target
+  // values, its step) runs here while this thread does critic 1's. Null otherwise.
+  std::unique_ptr<SideThread> side_;
   // Workspaces, sized on first use.
   nets::Matrix obs0_raw_, act0_, next_raw_, obs0_norm_, next_norm_, a_next_, obs_cat_, act_cat_,
       d_act_;
-  nets::RowVector q_next_, q2_, y1_, yn_, q_data_, dq_, delta_sq_, dq_actor_, current_weights_;
+  nets::RowVector q_next_, q2_, y1_, yn_, q_data_, dq_, dq2_, delta_sq_, dq_actor_,
+      current_weights_;
   std::vector<float> rewards_, priorities_;
   std::vector<uint32_t> demo_index_;
   std::vector<uint8_t> mask_;

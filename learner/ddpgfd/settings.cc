@@ -102,6 +102,10 @@ DdpgfdSettings ReadDdpgfdSettings(const Config& config) {
                   {"with twin critics, the Q-filter judges both actions by min(Q1, Q2)"});
   s.td3.twin_critics =
       l.Get<bool>("td3.twin_critics", s.td3.twin_critics, {"clipped double-Q (td3: true)"});
+  s.parallel_critics = l.Get<bool>(
+      "parallel_critics", s.parallel_critics,
+      {"with twin critics, the two critics' targets and steps run on two threads (the same "
+       "updates, on a second core)"});
   s.td3.target_noise =
       l.Get<float>("td3.target_noise", s.td3.target_noise,
                    {"target smoothing σ, units of half the action range (td3: 0.2)", 0});

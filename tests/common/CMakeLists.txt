@@ -1,3 +1,4 @@
 apprentice_test(config_test SOURCES config_test.cc DEPS apprentice_common LABELS unit)
 apprentice_test(checksummed_file_test SOURCES checksummed_file_test.cc DEPS apprentice_common LABELS unit)
 apprentice_test(persistent_counters_test SOURCES persistent_counters_test.cc DEPS apprentice_common LABELS unit)
+apprentice_test(side_thread_test SOURCES side_thread_test.cc DEPS apprentice_common LABELS unit)

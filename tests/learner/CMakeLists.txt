@@ -54,3 +54,6 @@ add_dependencies(learner_replay_stall_test apprentice-actor apprentice-replay-se
 # A replay server stopped past the DDS lease: the test reads lease expiry and acknowledgement
 # timing, so it runs alone.
 set_tests_properties(learner_replay_stall_test PROPERTIES RUN_SERIAL TRUE)
+# scripts/bench/learner.sh: the DDPGfD update with the twin critics on one and on two threads.
+apprentice_executable(ddpgfd_update_bench SOURCES ddpgfd_update_bench.cc
+  DEPS apprentice_learner apprentice_float_environment)

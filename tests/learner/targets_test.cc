@@ -217,6 +217,37 @@ TEST(Agent, TwinCriticsTakeTheMinimumOfBothTargets) {
   EXPECT_GT(std::abs(report.critic_loss_1 - with_first), 1e-6);
 }
 
+// The twin critics' shares of an update on two threads (parallel_critics) give the same networks
+// as one after the other: the same arithmetic, only on two cores.
+TEST(Agent, ParallelCriticsMakeTheSameUpdatesAsSequentialOnes) {
+  const uint32_t B = 32, L = 4, od = 5, ad = 2;
+  DdpgfdSettings s = SmallSettings();
+  s.n_step = 3;
+  s.td3.twin_critics = true;
+  s.td3.target_noise = 0.2f;
+  s.td3.policy_delay = 2;
+  s.bc_weight = 1.0f;
+  DdpgfdSettings sequential = s;
+  sequential.parallel_critics = false;
+  s.parallel_critics = true;
+  DdpgfdAgent a(s, SmallPolicy(od, ad), 11), b(sequential, SmallPolicy(od, ad), 11);
+  for (uint64_t i = 0; i < 20; ++i) {
+    const replay::SampleBatch batch = RandomBatch(B, L, od, ad, 100 + i);
+    const UpdateReport ra = a.Update(batch, UpdateMode::kTrain);
+    const UpdateReport rb = b.Update(batch, UpdateMode::kTrain);
+    ASSERT_TRUE(ra.finite);
+    EXPECT_DOUBLE_EQ(ra.critic_loss, rb.critic_loss) << "update " << i;
+    EXPECT_EQ(a.priorities(), b.priorities()) << "update " << i;
+  }
+  const auto same = [](const nets::Parameters& x, const nets::Parameters& y) {
+    return (x.values() - y.values()).cwiseAbs().maxCoeff();
+  };
+  EXPECT_EQ(same(a.critic().parameters(), b.critic().parameters()), 0.0f);
+  EXPECT_EQ(same(a.critic2().parameters(), b.critic2().parameters()), 0.0f);
+  EXPECT_EQ(same(a.target_critic2().parameters(), b.target_critic2().parameters()), 0.0f);
+  EXPECT_EQ(same(a.policy().parameters(), b.policy().parameters()), 0.0f);
+}
+
 TEST(Agent, DelayedActorUpdatesStepThePolicyEveryDUpdates) {
   DdpgfdSettings s = SmallSettings();
   s.td3.policy_delay = 3;
