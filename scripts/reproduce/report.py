@@ -80,8 +80,9 @@ def read_reference(out):
 def demo_levels(demos, episodes):
     """(mean dense return, success rate) of the first `episodes` episodes (0: all) of a
     demonstration file, from apprentice-demos info; (None, None) when it cannot be read. An
-    episode succeeded when it terminated with a positive sparse return (the tasks whose success
-    ends the episode: insertion, MountainCar, Reacher)."""
+    episode succeeded when its sparse return is positive (the success-rate tasks pay sparse
+    reward only on success); the report shows the rate only for tasks whose evaluations report
+    success."""
     if demos == "-":
         return None, None
     info = subprocess.run([str(ROOT / "build/bin/apprentice-demos"), "info", str(ROOT / demos)],
@@ -94,7 +95,7 @@ def demo_levels(demos, episodes):
     if episodes > 0:
         episodes_found = episodes_found[:episodes]
     n = len(episodes_found)
-    success = sum(1 for end, _, sparse in episodes_found if end == "terminated" and sparse > 0)
+    success = sum(1 for _, _, sparse in episodes_found if sparse > 0)
     return sum(r for _, r, _ in episodes_found) / n, success / n
 
 
@@ -181,6 +182,21 @@ def write_report(study, out, protocol_rows):
                 facts.append(f"{label}: {value}")
         if ref.get("source"):
             facts.append(f"({ref['source']})")
+        # Rows that learn from other demonstrations than the task's first row (clip insertion
+        # from 1 or 20): their own level, stated and used for their "first reaches" cell.
+        own_demo = {}
+        for r in rows:
+            key = (r["demos"], r["demo_episodes"])
+            if r["imitator"] or r["demos"] == "-" or key == (with_demos[0]["demos"],
+                                                             with_demos[0]["demo_episodes"]):
+                continue
+            level, level_success = demo_levels(*key)
+            if level is None:
+                continue
+            own_demo[r["method"]] = level
+            facts.append(f"{r['method']}'s demonstrations: {level:.2f}"
+                         + (f", success {level_success:.2f}" if has_success else "")
+                         + f" ({r['demo_episodes'] or 'all'} episode(s))")
         if facts:
             lines += ["; ".join(facts) + ".", ""]
         paper = float(ref["paper"]) if ref.get("paper", "-") not in ("", "-") else None
@@ -211,8 +227,9 @@ def write_report(study, out, protocol_rows):
                                        statistics.mean(finals["eval_success"])))
             else:
                 curves += [(r["method"], p) for p, _ in runs_of[r["method"]]]
-                cells.append(reach_text([first_reach(x, "eval_return", demo) for x in runs],
-                                        len(runs)) if demo is not None else "–")
+                level = own_demo.get(r["method"], demo)
+                cells.append(reach_text([first_reach(x, "eval_return", level) for x in runs],
+                                        len(runs)) if level is not None else "–")
                 if paper is not None:
                     cells.append(reach_text([first_reach(x, "eval_return", paper) for x in runs],
                                             len(runs)))

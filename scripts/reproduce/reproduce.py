@@ -107,13 +107,24 @@ def evaluations_of(run_dir):
     """The evaluator's rounds from every stats record of a run (a restarted monitor starts a new
     file; a resumed run appends to the first), one per evaluated policy version, by env steps."""
     by_version = {}
-    for record in sorted(run_dir.glob("stats.csv*")):
+    # Each monitor counts wall_s from its own start, and a resumed run's monitor appends to the
+    # first record: where wall_s goes back, the clock goes on from the last reading before
+    # (wall clock of the run's launches, without the time between them).
+    def suffix(path):
+        tail = path.name[len("stats.csv"):].lstrip(".")
+        return int(tail) if tail.isdigit() else -1
+    offset, last_raw, last_wall = 0.0, None, 0.0
+    for record in sorted(run_dir.glob("stats.csv*"), key=suffix):
         with open(record, encoding="utf-8") as f:
             for r in csv.DictReader(f):
+                raw = float(r["wall_s"])
+                if last_raw is not None and raw < last_raw:
+                    offset = last_wall
+                last_raw, last_wall = raw, raw + offset
                 if r["topic"] != "actor" or not r["sender"].startswith("evaluator"):
                     continue
                 key = (r["sender"], r["incarnation"], r["seq"])
-                by_version.setdefault(key, {"wall_s": float(r["wall_s"])})[r["field"]] = r["value"]
+                by_version.setdefault(key, {"wall_s": last_wall})[r["field"]] = r["value"]
     rounds = {}
     for fields in by_version.values():
         if fields.get("evaluation") != "1" or "weights_env_steps" not in fields:
@@ -212,7 +223,9 @@ def main():
     p.add_argument("study", help="folder under results/ (e.g. pofd, ddpgfd)")
     p.add_argument("task", nargs="?", default="all", help="one task of the protocol, or all")
     p.add_argument("--seeds", type=int, help="seeds per (task, method) (default: the protocol's)")
-    p.add_argument("--steps", type=int, help="env-step budget of every run (default: protocol's)")
+    p.add_argument("--steps", type=int,
+                   help="env-step budget of every run (default: the protocol's; runs of another "
+                        "budget are named <method>-<N>steps, which the table leaves out)")
     p.add_argument("--methods", help="comma-separated methods (default: all of the protocol)")
     p.add_argument("--out", help="results folder (default: results/STUDY)")
     p.add_argument("--protocol", help="protocol file (default: <out>/protocol.tsv)")
@@ -241,6 +254,9 @@ def main():
             continue
         if methods and row["method"] not in methods:
             continue
+        if a.steps and not row["imitator"] and a.steps != row["steps"]:
+            # Not the protocol's budget: its own runs and CSVs, never taken for the protocol's.
+            row = dict(row, method=f"{row['method']}-{a.steps}steps", steps=a.steps)
         for seed in range(1, (a.seeds or row["seeds"]) + 1):
             plan.append((row, seed))
     if not a.report_only:
@@ -248,7 +264,7 @@ def main():
         print(f"reproduce: {a.study}: {len(plan)} runs in the protocol, {len(plan) - len(todo)} "
               f"done, {len(todo)} to run", flush=True)
         for i, (row, seed) in enumerate(todo):
-            steps = a.steps or row["steps"]
+            steps = row["steps"]
             if a.dry_run:
                 print(f"  {run_name(a.study, row, seed)}: {steps} env steps")
                 continue

@@ -2,11 +2,12 @@
 # The reproduction harness (scripts/reproduce.sh) on a tiny protocol: PPO on sparse
 # InvertedDoublePendulum, one seed. A run interrupted by SIGTERM resumes from its checkpoints on
 # the next call and finishes its budget; its CSV holds the evaluator's rounds at the fixed
-# cadence (the first at 0 env steps, then at or after each multiple of E, none past the budget);
-# the report is generated from the CSVs (table row, curves PNG); a supervised imitator (BC) runs
-# to its iteration budget without env steps, every published policy scored, and is reported as a
-# level; a CSV of another method whose name starts with this one's is not taken for one of its
-# seeds; a finished protocol runs nothing again; a bad protocol names its file, line and field.
+# cadence (the first at 0 env steps, then at or after each multiple of E, none past the budget)
+# and its wall clock goes on across the resume; the report is generated from the CSVs (table
+# row, curves PNG); a supervised imitator (BC) runs to its iteration budget without env steps,
+# every published policy scored, and is reported as a level; a CSV of another method whose name
+# starts with this one's is not taken for one of its seeds; a finished protocol runs nothing
+# again; a bad protocol names its file, line and field.
 #   reproduce_test.sh SOURCE_DIR
 set -uo pipefail
 cd "$1"
@@ -57,7 +58,9 @@ assert all(s <= budget for s in steps), f"an evaluation past the budget: {steps}
 assert steps == sorted(steps) and len(set(s // every for s in steps)) == len(steps), \
     f"not one evaluation per cadence interval: {steps}"
 assert len(steps) >= 5, f"only {len(steps)} evaluations in {budget} env steps at every {every}"
-print(f"evaluations at {steps}")
+walls = [float(r["wall_s"]) for r in rows]
+assert walls == sorted(walls), f"the wall clock goes back across the resume: {walls}"
+print(f"evaluations at {steps}, wall clock {walls}")
 PY
 grep -q "^| ppo | 1 of 1 | 150,000 | " "$out/README.md" || fail "the report has no ppo row: $(cat "$out/README.md")"
 [ -s "$out/inverted-double-pendulum-sparse4.png" ] || fail "no curves PNG"
