@@ -63,7 +63,9 @@ def reach_text(steps, n, wall=None):
 
 
 def read_reference(out):
-    """task -> {demonstration, expert, paper, paper_std, source}; {} without reference.tsv."""
+    """task -> {demonstration, expert, paper, paper_std, source[, field]}; {} without
+    reference.tsv. field: the evaluation field the paper's figures are on (default eval_return;
+    eval_success for a table that reports success rates)."""
     path = out / "reference.tsv"
     if not path.exists():
         return {}
@@ -200,6 +202,7 @@ def write_report(study, out, protocol_rows):
         if facts:
             lines += ["; ".join(facts) + ".", ""]
         paper = float(ref["paper"]) if ref.get("paper", "-") not in ("", "-") else None
+        paper_field = ref.get("field") or "eval_return"
         header = ["method", "runs", "budget (env steps)", "final return", "final success",
                   "first reaches the demonstration"]
         if paper is not None:
@@ -231,7 +234,7 @@ def write_report(study, out, protocol_rows):
                 cells.append(reach_text([first_reach(x, "eval_return", level) for x in runs],
                                         len(runs)) if level is not None else "–")
                 if paper is not None:
-                    cells.append(reach_text([first_reach(x, "eval_return", paper) for x in runs],
+                    cells.append(reach_text([first_reach(x, paper_field, paper) for x in runs],
                                             len(runs)))
                 if has_success:
                     cells.append(reach_text(
@@ -244,7 +247,7 @@ def write_report(study, out, protocol_rows):
             if has_success:
                 references.append(("eval_success", "demonstration", demo_success))
         if paper is not None:
-            references.append(("eval_return", "paper", paper))
+            references.append((paper_field, "paper", paper))
         fields = ["eval_return", "eval_success"] if has_success else ["eval_return"]
         if curves and plot(task, curves, out, references, fields):
             lines += [f"![{task}]({task}.png)", ""]
