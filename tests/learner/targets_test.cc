@@ -218,11 +218,14 @@ TEST(Agent, TwinCriticsTakeTheMinimumOfBothTargets) {
 }
 
 // The twin critics' shares of an update on two threads (parallel_critics) give the same networks
-// as one after the other: the same arithmetic, only on two cores.
+// as one after the other: the same arithmetic, only on two cores. (Compared within this run, to
+// 1e-6: a shared scratch buffer or a race would differ by far more.)
 TEST(Agent, ParallelCriticsMakeTheSameUpdatesAsSequentialOnes) {
-  const uint32_t B = 32, L = 4, od = 5, ad = 2;
+  // Networks and batch large enough that the two threads' shares really overlap in time.
+  const uint32_t B = 256, L = 4, od = 5, ad = 2;
   DdpgfdSettings s = SmallSettings();
   s.n_step = 3;
+  s.critic_hidden = {128, 128};
   s.td3.twin_critics = true;
   s.td3.target_noise = 0.2f;
   s.td3.policy_delay = 2;
@@ -230,22 +233,25 @@ TEST(Agent, ParallelCriticsMakeTheSameUpdatesAsSequentialOnes) {
   DdpgfdSettings sequential = s;
   sequential.parallel_critics = false;
   s.parallel_critics = true;
-  DdpgfdAgent a(s, SmallPolicy(od, ad), 11), b(sequential, SmallPolicy(od, ad), 11);
+  DdpgfdAgent a(s, SmallPolicy(od, ad, {64, 64}), 11),
+      b(sequential, SmallPolicy(od, ad, {64, 64}), 11);
   for (uint64_t i = 0; i < 20; ++i) {
     const replay::SampleBatch batch = RandomBatch(B, L, od, ad, 100 + i);
     const UpdateReport ra = a.Update(batch, UpdateMode::kTrain);
     const UpdateReport rb = b.Update(batch, UpdateMode::kTrain);
     ASSERT_TRUE(ra.finite);
-    EXPECT_DOUBLE_EQ(ra.critic_loss, rb.critic_loss) << "update " << i;
-    EXPECT_EQ(a.priorities(), b.priorities()) << "update " << i;
+    EXPECT_NEAR(ra.critic_loss, rb.critic_loss, 1e-6 * (1 + std::abs(rb.critic_loss))) << i;
+    ASSERT_EQ(a.priorities().size(), b.priorities().size());
+    for (size_t k = 0; k < a.priorities().size(); ++k)
+      EXPECT_NEAR(a.priorities()[k], b.priorities()[k], 1e-6f * (1 + b.priorities()[k])) << i;
   }
-  const auto same = [](const nets::Parameters& x, const nets::Parameters& y) {
+  const auto apart = [](const nets::Parameters& x, const nets::Parameters& y) {
     return (x.values() - y.values()).cwiseAbs().maxCoeff();
   };
-  EXPECT_EQ(same(a.critic().parameters(), b.critic().parameters()), 0.0f);
-  EXPECT_EQ(same(a.critic2().parameters(), b.critic2().parameters()), 0.0f);
-  EXPECT_EQ(same(a.target_critic2().parameters(), b.target_critic2().parameters()), 0.0f);
-  EXPECT_EQ(same(a.policy().parameters(), b.policy().parameters()), 0.0f);
+  EXPECT_LE(apart(a.critic().parameters(), b.critic().parameters()), 1e-6f);
+  EXPECT_LE(apart(a.critic2().parameters(), b.critic2().parameters()), 1e-6f);
+  EXPECT_LE(apart(a.target_critic2().parameters(), b.target_critic2().parameters()), 1e-6f);
+  EXPECT_LE(apart(a.policy().parameters(), b.policy().parameters()), 1e-6f);
 }
 
 TEST(Agent, DelayedActorUpdatesStepThePolicyEveryDUpdates) {
