@@ -104,8 +104,8 @@ DdpgfdSettings ReadDdpgfdSettings(const Config& config) {
       l.Get<bool>("td3.twin_critics", s.td3.twin_critics, {"clipped double-Q (td3: true)"});
   s.parallel_critics = l.Get<bool>(
       "parallel_critics", s.parallel_critics,
-      {"with twin critics, the two critics' targets and steps run on two threads (the same "
-       "updates, on a second core)"});
+      {"with twin critics, critic 2's targets and step run on a second thread (the same "
+       "updates; measure with scripts/bench.sh learner first)"});
   s.td3.target_noise =
       l.Get<float>("td3.target_noise", s.td3.target_noise,
                    {"target smoothing σ, units of half the action range (td3: 0.2)", 0});

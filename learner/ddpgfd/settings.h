@@ -45,7 +45,7 @@ struct DdpgfdSettings {
   float bc_weight = 0.0f;             // λ_BC of the behaviour-cloning loss on demo samples
   bool q_filter = true;               // BC only where Q(s, a_demo) > Q(s, π(s)) (Nair et al. 2018)
   bool q_filter_twin_min = false;     // with twin critics, the filter compares min(Q1, Q2)
-  bool parallel_critics = true;       // with twin critics, the two critics step on two threads
+  bool parallel_critics = false;      // with twin critics, the two critics step on two threads
   Td3Settings td3;
   float updates_per_env_step = 0;  // informational: checked against the replay's ratio
   uint64_t publish_every = 50;     // M: publish policy weights every M updates

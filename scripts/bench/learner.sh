@@ -4,8 +4,9 @@
 # configs/insertion-ddpgfd.yaml's learner (obs 26, act 7, 128-128, batch 256, n = 10, BC, target
 # smoothing, policy delay 2) with learner.parallel_critics on and off, in alternating repeats in
 # one process, so the ratio compares like with like on this machine at this moment. The
-# parallel figure needs a second free core: on a machine whose cores are all busy the ratio
-# falls to about 1 (the side thread waits for a core).
+# parallel figure needs a second free physical core: where the second vCPU is busy or shares
+# the first one's execution units, the hand-over between the threads costs more than it saves
+# (0.80-1.00 on a 2-vCPU AMD EPYC VM; learner.parallel_critics is off by default for that).
 # Usage: bench.sh learner [SECONDS] [REPEATS]
 set -euo pipefail
 cd "$(dirname "$0")/../.."

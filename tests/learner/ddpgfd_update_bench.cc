@@ -2,7 +2,7 @@
 // of configs/insertion-ddpgfd.yaml: obs 26, act 7, 128-128 actor and twin critics, batch 256,
 // 10-step sequences, a tenth of every batch demonstrations with BC, target smoothing, policy
 // delay 2, observation normalisation. Times the update with the twin critics' shares on two
-// threads (learner.parallel_critics, the default) and one after the other, in alternating
+// threads (learner.parallel_critics) and one after the other (the default), in alternating
 // repeats; prints "key=value" lines. The speed-up needs a second core that is free.
 //   ddpgfd_update_bench [--seconds S] [--repeats R]
 #include <algorithm>
