@@ -241,7 +241,21 @@ trap 'for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done' EXIT
 # Behaviour cloning learns from the demonstrations alone: no actors (the evaluator still runs).
 num_actors=$((actors_per_core * cores))
 [ "$algorithm" = bc ] && num_actors=0
-echo "apprentice: run '$name' ($algorithm) in $run_dir, $num_actors actors on $cores cores"
+# Remote actors (--hosts) go on from the local actors' numbers: every actor of the run has its own
+# index, which sets its env seeds, its exploration noise and its replay shard.
+remote_actors=0
+if [ -n "$hosts" ] && [ "$num_actors" -gt 0 ]; then
+  [ -r "$hosts" ] || { echo "launch_cluster.sh: --hosts $hosts: cannot read the file" >&2; exit 2; }
+  while read -r host per_core host_cores dir; do
+    [[ -z "$host" || "$host" == \#* ]] && continue
+    [[ "$per_core" =~ ^[1-9][0-9]*$ && "$host_cores" =~ ^[1-9][0-9]*$ ]] || {
+      echo "launch_cluster.sh: $hosts: '$host' needs ACTORS_PER_CORE and CORES (positive integers; deploy/hosts.example)" >&2
+      exit 2; }
+    remote_actors=$((remote_actors + per_core * host_cores))
+  done <"$hosts"
+fi
+all_actors=$((num_actors + remote_actors))
+echo "apprentice: run '$name' ($algorithm) in $run_dir, $num_actors actors on $cores cores$([ "$remote_actors" -gt 0 ] && echo " and $remote_actors on the hosts of $hosts")"
 [ "$secure" = 1 ] && echo "apprentice: DDS Security on: identities, permissions and encryption from $APPRENTICE_DDS_SECURITY"
 # How each role starts; a supervised restart passes "--resume --allow-fresh" so it continues from
 # its own checkpoint (or starts fresh when it died before writing one).
@@ -288,7 +302,7 @@ start_actor() {  # index [--resume]: actor i runs on core i / actors_per_core
   local i=$1; shift
   # Its step counters outlive it (--counters); a restarted actor goes on from them (--resume).
   start "actor-$i" "actor $i" "$run_dir/logs/actor-$i.log" "$BIN/apprentice-actor" "${common[@]}" \
-    --index "$i" --num-actors "$num_actors" --cpu "$((i / actors_per_core))" --id "actor-$i" \
+    --index "$i" --num-actors "$all_actors" --cpu "$((i / actors_per_core))" --id "actor-$i" \
     --counters "$run_dir/checkpoints/actor-$i.counters" "$@"
 }
 for ((i = 0; i < num_actors; i++)); do start_actor "$i" $([ -n "$resume" ] && echo --resume); done
@@ -302,11 +316,9 @@ elif [ -n "$hosts" ]; then
   # when this script dies, and its remote actor follows (below).
   remote_ssh=(ssh "${ssh_options[@]}")
   command -v setpriv >/dev/null && remote_ssh=(setpriv --pdeathsig TERM "${remote_ssh[@]}")
+  next_index=$num_actors
   while read -r host per_core host_cores dir; do
     [[ -z "$host" || "$host" == \#* ]] && continue
-    [[ "$per_core" =~ ^[1-9][0-9]*$ && "$host_cores" =~ ^[1-9][0-9]*$ ]] || {
-      echo "launch_cluster.sh: $hosts: '$host' needs ACTORS_PER_CORE and CORES (positive integers; deploy/hosts.example)" >&2
-      stop_all; exit 2; }
     remote_security=""
     if [ "$secure" = 1 ]; then
       # An actor host gets the actor's identity and the public run material only, never the CA
@@ -322,7 +334,8 @@ elif [ -n "$hosts" ]; then
         # exec: the actor's parent is the ssh session on that host; when the session ends
         # (this script stopped or died, the connection broke) the actor stops as on SIGTERM.
         start "remote-$host-$c-$a" "actor on $host" "$run_dir/logs/actor-$host-$c-$a.log" \
-          "${remote_ssh[@]}" "$host" "cd '${dir:-$ROOT}' && ${remote_security}APPRENTICE_DIE_WITH_PARENT=\$PPID CYCLONEDDS_URI='${REMOTE_CYCLONEDDS_URI:-$CYCLONEDDS_URI}' exec build/bin/apprentice-actor --run '$name' --cpu $c --id actor-$host-$c-$a"
+          "${remote_ssh[@]}" "$host" "cd '${dir:-$ROOT}' && ${remote_security}APPRENTICE_DIE_WITH_PARENT=\$PPID CYCLONEDDS_URI='${REMOTE_CYCLONEDDS_URI:-$CYCLONEDDS_URI}' exec build/bin/apprentice-actor --run '$name' --index $next_index --num-actors $all_actors --cpu $c --id actor-$host-$c-$a"
+        next_index=$((next_index + 1))
       done
     done
   done <"$hosts"

@@ -7,8 +7,9 @@
 # ~/.ssh is read or changed). Each actor host has its own directory (its checkout: a link to
 # this build), so the actor identity really is copied there by scp.
 #   1. The launcher starts the remote actors through ssh (DDS Security on, the default with
-#      --hosts); the run trains: the remote actors' steps reach the replay server and they act
-#      with the learner's weights; at the time budget the launcher stops them.
+#      --hosts), numbered after the local actor (actors 1 and 2 of 3); the run trains: the remote
+#      actors' steps reach the replay server and they act with the learner's weights; at the
+#      time budget the launcher stops them.
 #   2. The launcher is killed with -9 while it trains: within 30 s no apprentice process is left
 #      on any host.
 # Passes when both hold and nothing is left behind: no apprentice process in any namespace, no
@@ -126,6 +127,9 @@ for i in 2 3; do
   [ "${steps%.*}" -gt 0 ] || fail "$actor (host $i) delivered no steps the replay server acknowledged"
   [ "${version%.*}" -gt 0 ] || fail "$actor (host $i) never acted with the learner's weights"
   echo "host $i: $actor delivered $steps steps and acts with policy v$version"
+  # Each remote actor has its own index after the local one's (its env seeds, noise and shard).
+  grep -q "actor $((i - 1)) of 3:" "$root/runs/$name/logs/actor-$net.$i-0-0.log" ||
+    fail "$actor is not actor $((i - 1)) of 3: $(grep -m1 ' of [0-9]*:' "$root/runs/$name/logs/actor-$net.$i-0-0.log")"
   certs=$tmp/host$i/runs/$name/certs
   [ "$(cd "$certs" 2>/dev/null && ls | sort | tr '\n' ' ')" = "actor.key actor.pem ca.pem governance.p7s permissions.p7s " ] ||
     fail "host $i got other files than the actor identity and the public run material: $(ls "$certs" 2>&1)"
