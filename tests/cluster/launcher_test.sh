@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The launcher refuses a bad config before starting anything; it takes its budget from --set; it
+# The launcher refuses a bad config or hosts file before starting anything; it takes its budget from --set; it
 # starts a small cluster, restarts a killed actor, stops on its time budget with a clean shutdown
 # (exit 0, a RESULT line, monitor rows, provenance.json, curves.png), learned (the best evaluation
 # return is far above the initial policy's) and leaves no stray processes. Its recorder
@@ -33,6 +33,15 @@ status=$?
 [ "$status" = 2 ] || fail "a negative lambda1 gave exit $status, not 2"
 grep -q "lambda1" "$log" || fail "the error does not name learner.shaping.lambda1"
 [ ! -e "runs/$name/logs/replay.log" ] || fail "a process started despite the bad config"
+rm -rf "runs/$name"
+# So does a hosts file (--hosts) with a line whose actor counts are not positive integers.
+printf '# host actors-per-core cores [dir]\n127.0.0.1 two 1\n' >"$cfg.hosts"
+scripts/launch_cluster.sh --no-setup --config "$cfg" --hosts "$cfg.hosts" --insecure --seconds 5 >"$log" 2>&1
+status=$?
+rm -f "$cfg.hosts"
+[ "$status" = 2 ] || fail "a bad hosts line gave exit $status, not 2"
+grep -q "'127.0.0.1' needs ACTORS_PER_CORE and CORES" "$log" || fail "the error does not name the bad host line"
+[ ! -e "runs/$name/logs/replay.log" ] || fail "a process started despite the bad hosts file"
 rm -rf "runs/$name"
 # The budget comes through --set, read with the same config code as every other key.
 scripts/launch_cluster.sh --no-setup --config "$cfg" --cores 1 --actors-per-core 2 --set budget.wall_s=90 >"$log" 2>&1 &
