@@ -76,6 +76,18 @@ done
 [[ "$actors_per_core" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --actors-per-core must be a positive integer" >&2; exit 2; }
 [[ "$cores" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --cores must be a positive integer" >&2; exit 2; }
 [ -z "$replay_shards_opt" ] || [[ "$replay_shards_opt" =~ ^[1-9][0-9]*$ ]] || { echo "launch_cluster.sh: --replay-shards must be a positive integer" >&2; exit 2; }
+# The hosts file (--hosts) is read here, before anything is made: a bad line stops the launch.
+remote_actors=0
+if [ -n "$hosts" ]; then
+  [ -r "$hosts" ] || { echo "launch_cluster.sh: --hosts $hosts: cannot read the file" >&2; exit 2; }
+  while read -r host per_core host_cores dir; do
+    [[ -z "$host" || "$host" == \#* ]] && continue
+    [[ "$per_core" =~ ^[1-9][0-9]*$ && "$host_cores" =~ ^[1-9][0-9]*$ ]] || {
+      echo "launch_cluster.sh: $hosts: '$host' needs ACTORS_PER_CORE and CORES (positive integers; deploy/hosts.example)" >&2
+      exit 2; }
+    remote_actors=$((remote_actors + per_core * host_cores))
+  done <"$hosts"
+fi
 # A run that leaves this machine is secure unless told otherwise.
 [ -n "$secure" ] || { [ -n "$hosts" ] && secure=1 || secure=0; }
 
@@ -243,17 +255,7 @@ num_actors=$((actors_per_core * cores))
 [ "$algorithm" = bc ] && num_actors=0
 # Remote actors (--hosts) go on from the local actors' numbers: every actor of the run has its own
 # index, which sets its env seeds, its exploration noise and its replay shard.
-remote_actors=0
-if [ -n "$hosts" ] && [ "$num_actors" -gt 0 ]; then
-  [ -r "$hosts" ] || { echo "launch_cluster.sh: --hosts $hosts: cannot read the file" >&2; exit 2; }
-  while read -r host per_core host_cores dir; do
-    [[ -z "$host" || "$host" == \#* ]] && continue
-    [[ "$per_core" =~ ^[1-9][0-9]*$ && "$host_cores" =~ ^[1-9][0-9]*$ ]] || {
-      echo "launch_cluster.sh: $hosts: '$host' needs ACTORS_PER_CORE and CORES (positive integers; deploy/hosts.example)" >&2
-      exit 2; }
-    remote_actors=$((remote_actors + per_core * host_cores))
-  done <"$hosts"
-fi
+[ "$num_actors" -gt 0 ] || remote_actors=0
 all_actors=$((num_actors + remote_actors))
 echo "apprentice: run '$name' ($algorithm) in $run_dir, $num_actors actors on $cores cores$([ "$remote_actors" -gt 0 ] && echo " and $remote_actors on the hosts of $hosts")"
 [ "$secure" = 1 ] && echo "apprentice: DDS Security on: identities, permissions and encryption from $APPRENTICE_DDS_SECURITY"

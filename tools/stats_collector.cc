@@ -248,6 +248,12 @@ MonitorRow StatsCollector::Row(double wall_s) {
     row.env_steps_per_s += a.rate;
     ++row.actors;
   }
+  // An actor seen for the first time brings its whole count (a resumed actor's, or any actor's
+  // for a monitor started late): the window starts again rather than show it as a rate.
+  if (row.actors != rate_actors_) {
+    env_steps_rate_ = WindowRate();
+    rate_actors_ = row.actors;
+  }
   const double windowed = env_steps_rate_.Add(wall_s, row.env_steps);
   if (windowed >= 0) row.env_steps_per_s = windowed;
   row.train_return = Mean(train_returns_);

@@ -21,8 +21,8 @@ namespace apprentice::tools {
 struct MonitorRow {
   double wall_s = 0;
   uint64_t env_steps = 0;  // sum over training actors, restarts included (never decreases)
-  // The rate of env_steps over the last 10 s of rows (the actors' own rates, summed, until the
-  // rows span 1 s).
+  // The rate of env_steps over the last 10 s of rows, since the number of training actors last
+  // changed (before that spans 1 s: the actors' own rates, summed).
   double env_steps_per_s = 0;
   int actors = 0;
   uint64_t actor_policy_version = 0;  // oldest policy version any training actor acts with
@@ -135,6 +135,7 @@ class StatsCollector {
   };
   std::map<std::string, ActorState> actor_state_;
   WindowRate env_steps_rate_;
+  int rate_actors_ = 0;  // training actors when the window started
   // The newest figures of each replay server (one per shard, by sender id): rows show their sum.
   struct ReplayState {
     uint64_t size, demo_count, inserts, rejects, rejected_steps, lost;

@@ -132,7 +132,9 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
     SmoothTargetActions(a_next_, policy_.action_low(), policy_.action_high(),
                         settings_.td3.target_noise, settings_.td3.noise_clip, rng_);
   // Critic 2's share runs on the side thread where there is one; every job is waited for before
-  // this function goes on (or leaves by an exception: the guard waits).
+  // this function goes on (or leaves by an exception: the guard waits, so what a job writes is
+  // declared before the guard).
+  bool finite2 = true;
   struct WaitOnExit {
     SideThread* side;
     ~WaitOnExit() {
@@ -157,7 +159,6 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
   // 2. Critic step(s). In parallel, critic 2 steps whenever its own loss is finite; one after the
   // other, not at all when critic 1's is not (an update with a non-finite loss is a fault either
   // way: the learner counts it and warns).
-  bool finite2 = true;
   if (twin && side_)
     side_->Start([&] { finite2 = CriticStep(critic2_, critic2_opt_, obs0, with_n, false, dq2_); });
   const bool finite1 = CriticStep(critic_, critic_opt_, obs0, with_n, true, dq_);

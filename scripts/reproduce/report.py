@@ -166,8 +166,8 @@ def write_report(study, out, protocol_rows):
         for r in rows:
             paths = run_csvs(out / task, r["method"])
             runs_of[r["method"]] = [(p, x) for p, x in ((p, read_run(p)) for p in paths) if x]
-        # Tasks whose evaluations report success (a demonstration's success is read from how its
-        # episodes end, which only means success on such tasks: a Hopper that falls terminates too).
+        # Tasks whose evaluations report success (a demonstration's success is read from its
+        # sparse return, which only means success on such tasks: Hopper's TYPE3 pays for distance).
         has_success = any(x["eval_success"] > 0 for runs in runs_of.values()
                           for _, run in runs for x in run)
         facts = []

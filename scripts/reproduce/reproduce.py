@@ -109,7 +109,9 @@ def evaluations_of(run_dir):
     by_version = {}
     # Each monitor counts wall_s from its own start, and a resumed run's monitor appends to the
     # first record: where wall_s goes back, the clock goes on from the last reading before
-    # (wall clock of the run's launches, without the time between them).
+    # (wall clock of the run's launches, without the time between them). Not handled: a run
+    # that was resumed after its monitor had been restarted (stats.csv.N) is read in file order,
+    # so that launch's later rounds come after the resumed ones.
     def suffix(path):
         tail = path.name[len("stats.csv"):].lstrip(".")
         return int(tail) if tail.isdigit() else -1
@@ -117,7 +119,10 @@ def evaluations_of(run_dir):
     for record in sorted(run_dir.glob("stats.csv*"), key=suffix):
         with open(record, encoding="utf-8") as f:
             for r in csv.DictReader(f):
-                raw = float(r["wall_s"])
+                try:
+                    raw = float(r["wall_s"])
+                except (TypeError, ValueError):  # a line cut short by a kill
+                    continue
                 if last_raw is not None and raw < last_raw:
                     offset = last_wall
                 last_raw, last_wall = raw, raw + offset

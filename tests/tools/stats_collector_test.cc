@@ -127,6 +127,42 @@ TEST(StatsCollectorTest, TwoIncarnationsOfOneActor) {
   EXPECT_EQ(row.actors, 1);
 }
 
+// A resumed actor (or any actor, for a monitor that starts late) arrives with its whole count:
+// env steps/s shows its rate, not that count over the last few seconds.
+TEST(StatsCollectorTest, AnActorArrivingWithItsCountIsNoBurstOfSteps) {
+  const std::string run = apprentice::testing::UniqueRunId("collector-rate");
+  dds::Node monitor({0, run, "monitor-0"});
+  StatsCollector collector(monitor);
+  double t = 0;
+  for (; t < 3; t += 1) collector.Row(t);  // no actor yet: 0 steps
+  dds::Node actor({0, run, "actor-0"});
+  dds::Writer<dds::ActorStats> writer(actor);
+  ASSERT_TRUE(writer.WaitForReaders(1, 10s));
+  dds::ActorStats s{};
+  s.env_steps = 1000000;
+  s.env_steps_per_s = 100;
+  writer.Write(s);
+  MonitorRow row;
+  for (int i = 0; i < 200 && row.env_steps == 0; ++i) {
+    collector.Poll();
+    row = collector.Row(t);
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_EQ(row.env_steps, 1000000u);
+  EXPECT_DOUBLE_EQ(row.env_steps_per_s, 100.0);  // the actor's own rate until the window spans 1 s
+  for (int k = 1; k <= 3; ++k) {
+    s.env_steps = 1000000 + 100 * k;
+    writer.Write(s);
+    for (int i = 0; i < 200 && row.env_steps != s.env_steps; ++i) {
+      collector.Poll();
+      row = collector.Row(t + k);
+      std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_EQ(row.env_steps, s.env_steps);
+    EXPECT_NEAR(row.env_steps_per_s, 100.0, 1e-6) << "after " << k << " s";
+  }
+}
+
 TEST(StatsCollectorTest, ReplayInsertsColumn) {
   const std::string run = apprentice::testing::UniqueRunId("collector_replay");
   dds::Node monitor({0, run, "monitor-0"});
