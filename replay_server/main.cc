@@ -26,6 +26,7 @@
 #include "core/runtime/process_main.h"
 #include "core/runtime/resume.h"
 #include "replay_server/replay_service.h"
+#include "replay_server/table.h"
 
 using namespace apprentice;
 
@@ -39,10 +40,12 @@ int main(int argc, char** argv) {
   app.add_option("--shard", shard, "the shard this server owns, 0..replay.shards-1 (default 0)")
       ->check(CLI::Range(0, replay::kMaxReplayShards - 1));
   if (auto code = runtime::ParseCommandLine(app, argc, argv)) return *code;
-  const runtime::ConfigReaders readers{{"replay"}, [](const Config& c) {
-                                         replay::ReplayServiceConfigFrom(c);
-                                         replay::ReadReplayShards(c);
-                                       }};
+  const runtime::ConfigReaders readers{
+      {"replay"}, [](const Config& c) {
+        for (const auto& table : replay::ReplayServiceConfigFrom(c).tables)
+          replay::CheckTableOptions(table);
+        replay::ReadReplayShards(c);
+      }};
   return runtime::RunGuarded("replay", common, [&] {
     if (auto code = runtime::AnswerConfigQuery(common, readers)) {
       // The launcher starts this many servers (scripts/launch_cluster.sh).

@@ -58,6 +58,15 @@ const TableOptions& CheckOptions(const TableOptions& o) {
 
 }  // namespace
 
+void CheckTableOptions(const TableOptions& options) {
+  CheckOptions(options);
+  try {
+    RateLimiter limiter(LimiterOptions(options));
+  } catch (const Error& e) {
+    throw Error(e.code(), "replay.tables." + options.name + ": " + e.what());
+  }
+}
+
 const char* StatusName(Status status) {
   switch (status) {
     case Status::kOk:

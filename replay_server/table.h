@@ -72,6 +72,11 @@ struct TableOptions {
 enum class Status { kOk, kNotReady, kBadRequest, kClosed, kRejected };
 const char* StatusName(Status status);
 
+// Throws Error(kInvalidArgument), the table named (replay.tables.<name>), for options a Table
+// would refuse, the rate limiter's bounds included: what the server's --plan checks, so that a
+// launch stops before anything starts.
+void CheckTableOptions(const TableOptions& options);
+
 struct InsertResult {
   Status status = Status::kOk;
   RejectReason reason = RejectReason::kCount;  // when kRejected

@@ -38,6 +38,15 @@ plan() { "$bin/apprentice-learner" --plan --log-level warn "$@" 2>&1; }
   fail "--plan does not print the algorithm"
 expect 2 "--plan with a bad field" "$bin/apprentice-learner" --plan --config "$src/configs/default.yaml" --set learner.shaping.lambda1=-2
 grep -q "lambda1" "$out" || fail "--plan does not name learner.shaping.lambda1"
+# The replay server's plan checks the rate limiter's bounds (8 updates per env step need more
+# error_buffer than the config's 30000).
+expect 2 "--plan with a rate limiter that could not start" "$bin/apprentice-replay-server" --plan \
+  --config "$src/configs/insertion-ddpgfd.yaml" --set replay.tables.prioritized.samples_per_insert=2048
+grep -q "replay.tables.prioritized: rate limiter: error_buffer" "$out" ||
+  fail "the replay server's --plan does not name the table and error_buffer: $(cat "$out")"
+expect 0 "--plan of the same config with enough error_buffer" "$bin/apprentice-replay-server" --plan \
+  --config "$src/configs/insertion-ddpgfd.yaml" --set replay.tables.prioritized.samples_per_insert=2048 \
+  --set replay.tables.prioritized.error_buffer=120000
 
 [ "$failures" = 0 ] || { echo "$failures check(s) failed"; exit 1; }
 echo "PASS: process command lines"
