@@ -201,6 +201,7 @@ def launch(study, row, seed, steps, launcher_args):
     print(f"reproduce: {how} {name}: {' '.join(shlex.quote(c) for c in cmd)}", flush=True)
     log = ROOT / "runs" / f"{name}.launch.log"
     log.parent.mkdir(parents=True, exist_ok=True)
+    start = log.stat().st_size if log.exists() else 0  # earlier attempts' lines stay above
     with open(log, "a", encoding="utf-8") as f:
         proc = subprocess.Popen(cmd, cwd=ROOT, stdout=f, stderr=subprocess.STDOUT)
         try:
@@ -210,8 +211,10 @@ def launch(study, row, seed, steps, launcher_args):
             proc.send_signal(signal.SIGTERM)  # it checkpoints and stops
             proc.wait()
             raise
-    tail = log.read_text(encoding="utf-8", errors="replace").splitlines()[-40:]
-    result = next((l for l in reversed(tail) if l.startswith("RESULT launch")), "")
+    with open(log, "rb") as f:
+        f.seek(start)
+        tail = f.read().decode("utf-8", errors="replace").splitlines()[-40:]
+    result = next((l for l in reversed(tail) if l.startswith("RESULT launch")), "")  # this attempt's
     return code, result, run_dir, log
 
 
