@@ -145,7 +145,7 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
       }
     }
   } wait_on_exit{side_.get()};
-  if (twin && side_) side_->Start([&] { q2_ = target_critic2_.Forward(next, a_next_); });
+  if (side_) side_->Start([&] { q2_ = target_critic2_.Forward(next, a_next_); });
   q_next_ = target_critic_.Forward(next, a_next_);
   if (twin) {
     if (side_)
@@ -159,10 +159,10 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
   // 2. Critic step(s). In parallel, critic 2 steps whenever its own loss is finite; one after the
   // other, not at all when critic 1's is not (an update with a non-finite loss is a fault either
   // way: the learner counts it and warns).
-  if (twin && side_)
+  if (side_)
     side_->Start([&] { finite2 = CriticStep(critic2_, critic2_opt_, obs0, with_n, false, dq2_); });
   const bool finite1 = CriticStep(critic_, critic_opt_, obs0, with_n, true, dq_);
-  if (twin && side_) side_->Wait();
+  if (side_) side_->Wait();
   if (!finite1) {
     report_.finite = false;
     priorities_.clear();

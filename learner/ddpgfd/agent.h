@@ -115,7 +115,7 @@ class DdpgfdAgent {
   UpdateReport report_;
   // With twin critics and settings.parallel_critics: critic 2's share of every update (its target
   // values, its step) runs here while this thread does critic 1's. Null otherwise.
-  std::unique_ptr<SideThread> side_;
+  std::unique_ptr<SideThread> side_;  // only with twin critics
   // Workspaces, sized on first use.
   nets::Matrix obs0_raw_, act0_, next_raw_, obs0_norm_, next_norm_, a_next_, obs_cat_, act_cat_,
       d_act_;
