@@ -103,8 +103,30 @@ double RawRate(const MujocoEnv& env, const Workload& w) {
   return w.steps / Seconds(start);
 }
 
+constexpr char kUsage[] =
+    "usage: envs_bench [SECONDS]\n"
+    "  env steps/s beside raw mj_step steps/s on one core, SECONDS per measurement (default 0.5)\n";
+
 int Main(int argc, char** argv) {
-  const double budget = argc > 1 ? std::atof(argv[1]) : 0.5;
+  double budget = 0.5;
+  if (argc > 2) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  if (argc == 2) {
+    const std::string arg = argv[1];
+    if (arg == "-h" || arg == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    char* end = nullptr;
+    budget = std::strtod(argv[1], &end);
+    if (end == argv[1] || *end != '\0' || !(budget > 0.0)) {
+      std::fprintf(stderr, "envs_bench: SECONDS must be a positive number, got '%s'\n%s", argv[1],
+                   kUsage);
+      return 2;
+    }
+  }
   const char* tasks[] = {"hopper", "halfcheetah", "walker2d", "humanoid"};
   std::string result = "RESULT envs";
   for (const char* task : tasks) {
