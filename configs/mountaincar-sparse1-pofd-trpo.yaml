@@ -14,7 +14,10 @@ learner:
   gamma: 0.99
   gae_lambda: 0.97
   lambda2: 0.0
-  shaping: {lambda1: 0.1}
+  # λ1 = 0.001: the occupancy bonus −λ1·log D is paid on every step and ends with the episode,
+  # while the task pays +1 once, at the goal; at λ1 = 0.01 or 0.1 the bonus of a 200-step
+  # episode outweighs the goal and the policy learns to keep going (results/pofd/NOTES.md).
+  shaping: {lambda1: 0.001}
   trpo: {max_kl: 0.01, cg_iters: 10, cg_damping: 0.1}
 discriminator: {hidden: [100, 100], batch_size: 256, round_steps: 2048, updates_per_round: 10, window_steps: 4096}
 budget: {env_steps: 200000, wall_s: 600}
