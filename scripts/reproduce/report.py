@@ -203,7 +203,10 @@ def write_report(study, out, protocol_rows):
             lines += ["; ".join(facts) + ".", ""]
         paper = float(ref["paper"]) if ref.get("paper", "-") not in ("", "-") else None
         paper_field = ref.get("field") or "eval_return"
-        header = ["method", "runs", "budget (env steps)", "final return", "final success",
+        # Tasks without a success rate show the sparse return instead (Hopper's TYPE3: units of x).
+        second = "eval_success" if has_success else "eval_sparse_return"
+        header = ["method", "runs", "budget (env steps)", "final return",
+                  "final success" if has_success else "final sparse return",
                   "first reaches the demonstration"]
         if paper is not None:
             header.append("first reaches the paper's result")
@@ -218,9 +221,10 @@ def write_report(study, out, protocol_rows):
                 lines.append(f"| {r['method']} | 0 of {r['seeds']} | {budget} |"
                              + " – |" * (len(header) - 3))
                 continue
-            finals = {f: [final_of(x, f) for x in runs] for f in ("eval_return", "eval_success")}
+            finals = {f: [final_of(x, f) for x in runs]
+                      for f in ("eval_return", "eval_success", "eval_sparse_return")}
             cells = [r["method"], f"{len(runs)} of {r['seeds']}", budget,
-                     mean_std(finals["eval_return"]), mean_std(finals["eval_success"])]
+                     mean_std(finals["eval_return"]), mean_std(finals[second])]
             if r["imitator"]:
                 # No env steps: its final level is a line on the curves, not a curve.
                 cells += ["–"] * (len(header) - len(cells))
