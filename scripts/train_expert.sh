@@ -51,7 +51,8 @@ echo "train_expert: training $TASK with $CONFIG for $STEPS env steps (run $RUN, 
 scripts/launch_cluster.sh --config "$CONFIG" --name "$RUN" --steps "$STEPS" --seconds 0 --no-setup \
   --actors-per-core "${ACTORS_PER_CORE:-1}" --cores "${CORES:-$(nproc)}" >"$DIR.launch.log" 2>&1 &
 LAUNCH=$!
-trap 'kill -INT $LAUNCH 2>/dev/null || true; wait $LAUNCH 2>/dev/null || true' EXIT
+# SIGTERM, not SIGINT: a job started with & in a script ignores SIGINT, so the launcher would run on.
+trap 'kill -TERM $LAUNCH 2>/dev/null || true; wait $LAUNCH 2>/dev/null || true' EXIT
 
 # Best evaluation return so far in the monitor CSV, and the env steps of the last row.
 csv_best() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "eval_return") r = i; if ($i == "eval_episodes") e = i; if ($i == "env_steps") s = i } next }

@@ -1,6 +1,6 @@
 // The one interface every source of demonstration actions implements (a policy snapshot, the
-// Ceres IK insertion script, the shooting MPC, the analytic classic-control controllers), and
-// the recorder that turns episodes of any of them into a DemoDataset.
+// Ceres IK insertion script, the shooting MPC, the analytic classic-control controllers, the
+// humanoid's balance LQR), and the recorder that turns episodes of any of them into a DemoDataset.
 #pragma once
 
 #include <cstdint>
@@ -61,7 +61,8 @@ struct RecordOptions {
 // episode_returns = dense returns. Discrete tasks store the centre of the chosen bin, so the
 // stored action replays exactly. task = env.spec().name.
 demos::DemoDataset Record(envs::Env& env, Demonstrator& demonstrator, const RecordOptions& options,
-                          const std::string& source, std::vector<EpisodeSummary>* summaries = nullptr);
+                          const std::string& source,
+                          std::vector<EpisodeSummary>* summaries = nullptr);
 
 // The same per-episode numbers, read back from a dataset (sparse = sum of rewards, dense = sum of
 // dense_rewards, or of rewards when the file has none).

@@ -2,6 +2,7 @@
 
 #include "core/common/error.h"
 #include "core/envs/insertion.h"
+#include "tools/demos/balance_lqr.h"
 #include "tools/demos/classic.h"
 #include "tools/demos/insertion_script.h"
 
@@ -12,7 +13,8 @@ policy::PolicyConfig PolicyConfigFor(const policy::PolicySnapshot& snapshot, Con
                                      const envs::EnvSpec& spec) {
   if (!config.Has("algorithm")) {
     if (snapshot.algorithm.empty())
-      throw Error(ErrorCode::kConfig, "policy snapshot names no algorithm; pass the run's --config");
+      throw Error(ErrorCode::kConfig,
+                  "policy snapshot names no algorithm; pass the run's --config");
     config.ApplyOverride("algorithm=" + snapshot.algorithm);
   }
   return policy::ReadPolicyConfig(config, spec);
@@ -22,7 +24,8 @@ policy::PolicyConfig PolicyConfigFor(const policy::PolicySnapshot& snapshot, Con
 
 PolicyDemonstrator::PolicyDemonstrator(const policy::PolicySnapshot& snapshot, Config run_config,
                                        const envs::EnvSpec& spec)
-    : policy_(PolicyConfigFor(snapshot, std::move(run_config), spec), 0), version_(snapshot.version) {
+    : policy_(PolicyConfigFor(snapshot, std::move(run_config), spec), 0),
+      version_(snapshot.version) {
   policy::LoadInto(snapshot, policy_);
 }
 
@@ -30,7 +33,8 @@ void PolicyDemonstrator::Act(envs::Env&, std::span<const float> obs, std::span<f
   policy_.Act(obs, 1, /*deterministic=*/true, rng_, action, {});
 }
 
-std::unique_ptr<Demonstrator> MakeScriptedDemonstrator(const envs::Env& env, const ShootingOptions& shooting,
+std::unique_ptr<Demonstrator> MakeScriptedDemonstrator(const envs::Env& env,
+                                                       const ShootingOptions& shooting,
                                                        std::string* name) {
   const std::string& task = env.spec().name;
   auto set = [&](const char* n) {
@@ -54,11 +58,16 @@ std::unique_ptr<Demonstrator> MakeScriptedDemonstrator(const envs::Env& env, con
     if (name) *name = "ceres-shooting-mpc-h" + std::to_string(demo->horizon());
     return demo;
   }
-  throw Error(ErrorCode::kInvalidArgument,
-              "script: no scripted demonstrator for task '" + task +
-                  "' (scripted: peg-insertion, clip-insertion (and -shaped), inverted-pendulum, "
-                  "inverted-double-pendulum(-sparse4), reacher(-sparse1), cartpole(-sparse2), "
-                  "mountaincar(-sparse1)); record one from a policy snapshot instead");
+  if (task == "humanoid" || task.starts_with("humanoid-sparse")) {
+    set("humanoid-balance-lqr");
+    return std::make_unique<BalanceLqr>(env);
+  }
+  throw Error(
+      ErrorCode::kInvalidArgument,
+      "script: no scripted demonstrator for task '" + task +
+          "' (scripted: peg-insertion, clip-insertion (and -shaped), inverted-pendulum, "
+          "inverted-double-pendulum(-sparse4), reacher(-sparse1), cartpole(-sparse2), "
+          "mountaincar(-sparse1), humanoid(-sparse3)); record one from a policy snapshot instead");
 }
 
 }  // namespace apprentice::demo_tools

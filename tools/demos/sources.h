@@ -20,7 +20,8 @@ namespace apprentice::demo_tools {
 // config).
 class PolicyDemonstrator final : public Demonstrator {
  public:
-  PolicyDemonstrator(const policy::PolicySnapshot& snapshot, Config run_config, const envs::EnvSpec& spec);
+  PolicyDemonstrator(const policy::PolicySnapshot& snapshot, Config run_config,
+                     const envs::EnvSpec& spec);
   void Act(envs::Env& env, std::span<const float> obs, std::span<float> action) override;
   uint64_t version() const { return version_; }
 
@@ -32,10 +33,12 @@ class PolicyDemonstrator final : public Demonstrator {
 
 // The scripted demonstrator for env's task: InsertionScript for the arm insertion tasks,
 // ShootingDemonstrator for inverted-pendulum / inverted-double-pendulum / reacher (and sparse
-// variants), CartPoleController / MountainCarController for the classic tasks.
+// variants), CartPoleController / MountainCarController for the classic tasks, BalanceLqr for
+// humanoid (and its sparse variants).
 // Error(kInvalidArgument) naming the task and the supported ones otherwise. *name gets a short
 // name of the demonstrator for the dataset's source attribute.
-std::unique_ptr<Demonstrator> MakeScriptedDemonstrator(const envs::Env& env, const ShootingOptions& shooting,
+std::unique_ptr<Demonstrator> MakeScriptedDemonstrator(const envs::Env& env,
+                                                       const ShootingOptions& shooting,
                                                        std::string* name);
 
 }  // namespace apprentice::demo_tools
