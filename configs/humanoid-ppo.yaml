@@ -1,9 +1,9 @@
-# PPO on dense Humanoid: the demonstrator for the sparse-Humanoid experiments. POfD's
-# demonstrations (Kang et al. 2018) came from an expert trained on the dense reward;
-# scripts/train_expert.sh trains this config over the cluster and snapshots it on every new best
-# evaluation; a snapshot near POfD's demonstration return (2800) recorded with action noise on
-# humanoid-sparse3 is to give the imperfect demonstration (none yet: demos/pofd/README.md):
+# PPO on dense Humanoid, trained by scripts/train_expert.sh as a would-be demonstrator for the
+# sparse-Humanoid experiments (POfD's demonstrations, Kang et al. 2018, came from an expert trained
+# on the dense reward):
 #   SPARSE_TASK=humanoid-sparse3 scripts/train_expert.sh humanoid 3000000
+# It reached an evaluation return of 621 by 1.23M env steps, short of POfD's demonstration (2800),
+# so demos/pofd/humanoid-sparse3.h5 comes from the balance LQR instead (demos/pofd/README.md).
 run: {name: humanoid-ppo, seed: 1}
 dds: {domain: 0}
 task: {name: humanoid}
