@@ -13,7 +13,10 @@ learner:
   gamma: 0.995
   gae_lambda: 0.97
   lambda2: 0.0
-  shaping: {lambda1: 0.1}
+  # λ1 = 0.3: on Walker2d the bonus's survival term is what teaches it to stand and walk; at 0.1
+  # half the seeds stay below the demonstrator, at 1 the sparse reward's spikes slow it down
+  # (results/pofd/NOTES.md has the λ1 sweep).
+  shaping: {lambda1: 0.3}
   ppo: {clip: 0.2, epochs: 10, minibatch: 64, learning_rate: 3.0e-4}
 discriminator: {hidden: [100, 100], batch_size: 256, round_steps: 2048, updates_per_round: 10, window_steps: 8192}
 budget: {env_steps: 1000000, wall_s: 7200}

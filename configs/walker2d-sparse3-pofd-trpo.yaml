@@ -13,7 +13,10 @@ learner:
   gamma: 0.995
   gae_lambda: 0.97
   lambda2: 0.0
-  shaping: {lambda1: 0.1}
+  # λ1 = 0.3: on Walker2d the bonus's survival term is what teaches it to stand and walk; at 0.1
+  # half the seeds stay below the demonstrator, at 1 the sparse reward's spikes slow it down
+  # (results/pofd/NOTES.md has the λ1 sweep).
+  shaping: {lambda1: 0.3}
   trpo: {max_kl: 0.01, cg_iters: 10, cg_damping: 0.1}
 discriminator: {hidden: [100, 100], batch_size: 256, round_steps: 2048, updates_per_round: 10, window_steps: 8192}
 budget: {env_steps: 1000000, wall_s: 7200}
