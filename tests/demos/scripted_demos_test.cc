@@ -1,4 +1,4 @@
-// The arm demonstrators: Ceres IK reaches pose targets within a stated tolerance and keeps to the
+// The scripted demonstrators: Ceres IK reaches pose targets within a stated tolerance and keeps to the
 // joint limits; the IK insertion script succeeds in ≥ 90% of seeded episodes (peg and clip); the
 // humanoid's balance LQR holds it up where zero torques let it fall, and action noise topples it.
 #include <gtest/gtest.h>
