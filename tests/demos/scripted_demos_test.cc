@@ -1,6 +1,7 @@
-// The scripted demonstrators: Ceres IK reaches pose targets within a stated tolerance and keeps to the
-// joint limits; the IK insertion script succeeds in ≥ 90% of seeded episodes (peg and clip); the
-// humanoid's balance LQR holds it up where zero torques let it fall, and action noise topples it.
+// The scripted demonstrators: Ceres IK reaches pose targets within a stated tolerance and keeps
+// to the joint limits; the IK insertion script succeeds in ≥ 90% of seeded episodes (peg and
+// clip); the humanoid's balance LQR holds it up where zero torques let it fall, and action noise
+// topples it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
