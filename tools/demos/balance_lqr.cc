@@ -14,14 +14,6 @@ namespace {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-int BodyId(const mjModel* m, const char* name) {
-  const int id = mj_name2id(m, mjOBJ_BODY, name);
-  if (id < 0)
-    throw Error(ErrorCode::kInvalidArgument,
-                std::string("balance-lqr: the model has no body '") + name + "'");
-  return id;
-}
-
 // The discrete algebraic Riccati equation P = Q + AᵀPA − AᵀPB(R + BᵀPB)⁻¹BᵀPA by fixed-point
 // iteration; returns K = (R + BᵀPB)⁻¹BᵀPA.
 Eigen::MatrixXd SolveDiscreteRiccati(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
@@ -43,14 +35,6 @@ Eigen::MatrixXd SolveDiscreteRiccati(const Eigen::MatrixXd& a, const Eigen::Matr
   throw Error(ErrorCode::kInternal, "balance-lqr: the Riccati iteration did not converge");
 }
 
-int JointQpos(const mjModel* m, const char* name) {
-  const int id = mj_name2id(m, mjOBJ_JOINT, name);
-  if (id < 0)
-    throw Error(ErrorCode::kInvalidArgument,
-                std::string("balance-lqr: the model has no joint '") + name + "'");
-  return m->jnt_qposadr[id];
-}
-
 }  // namespace
 
 BalanceLqr::BalanceLqr(const envs::Env& env, const BalanceLqrOptions& options) {
@@ -67,14 +51,15 @@ BalanceLqr::BalanceLqr(const envs::Env& env, const BalanceLqrOptions& options) {
     throw Error(ErrorCode::kInvalidArgument,
                 "balance-lqr: the model's first joint must be free, with no activations");
   }
+  const envs::ModelLookup lookup(m, env.spec().name, "of the balance LQR");
   envs::UniqueMjData d(mj_makeData(m));
 
   // Equilibrium: from qpos0 with the knees bent to knee_angle (qpos0's straight knee lies outside
   // the knee's range, so its limit would push), solve for the root height and the hips' pitch at
   // which the floor carries the weight exactly and the centre of mass is over the feet: the
   // inverse-dynamics root force z and root pitch moment (qfrc_inverse, qvel = qacc = 0) vanish.
-  const int hips[] = {JointQpos(m, "right_hip_y"), JointQpos(m, "left_hip_y")};
-  const int knees[] = {JointQpos(m, "right_knee"), JointQpos(m, "left_knee")};
+  const int hips[] = {lookup.Joint("right_hip_y").qpos, lookup.Joint("left_hip_y").qpos};
+  const int knees[] = {lookup.Joint("right_knee").qpos, lookup.Joint("left_knee").qpos};
   auto residual = [&](double offset, double hip) {
     mju_copy(d->qpos, m->qpos0, m->nq);
     d->qpos[2] += offset;
@@ -144,8 +129,8 @@ BalanceLqr::BalanceLqr(const envs::Env& env, const BalanceLqrOptions& options) {
   mj_forward(m, d.get());
   RowMatrix jac_com(3, nv), jac_left(3, nv), jac_right(3, nv);
   mj_jacSubtreeCom(m, d.get(), jac_com.data(), 1);
-  mj_jacBodyCom(m, d.get(), jac_left.data(), nullptr, BodyId(m, "left_foot"));
-  mj_jacBodyCom(m, d.get(), jac_right.data(), nullptr, BodyId(m, "right_foot"));
+  mj_jacBodyCom(m, d.get(), jac_left.data(), nullptr, lookup.Body("left_foot"));
+  mj_jacBodyCom(m, d.get(), jac_right.data(), nullptr, lookup.Body("right_foot"));
   const Eigen::MatrixXd jac_balance = (jac_com - 0.5 * (jac_left + jac_right)).topRows(2);
   Eigen::MatrixXd q = Eigen::MatrixXd::Zero(2 * nv, 2 * nv);
   q.topLeftCorner(nv, nv) = options.balance_cost * jac_balance.transpose() * jac_balance;
@@ -157,6 +142,8 @@ BalanceLqr::BalanceLqr(const envs::Env& env, const BalanceLqrOptions& options) {
   }
   const Eigen::MatrixXd r = options.control_cost * Eigen::MatrixXd::Identity(nu, nu);
   gain_ = SolveDiscreteRiccati(a, b, q, r);
+  dx_.resize(2 * nv);
+  u_.resize(nu);
 }
 
 void BalanceLqr::Act(envs::Env& env, std::span<const float>, std::span<float> action) {
@@ -164,13 +151,12 @@ void BalanceLqr::Act(envs::Env& env, std::span<const float>, std::span<float> ac
   const mjModel* m = sim->model();
   const mjData* d = sim->data();
   const int nv = m->nv;
-  Eigen::VectorXd dx(2 * nv);
-  mj_differentiatePos(m, dx.data(), 1.0, qpos_eq_.data(), d->qpos);
-  for (int i = 0; i < nv; ++i) dx[nv + i] = d->qvel[i];
-  const Eigen::VectorXd u = -gain_ * dx;
+  mj_differentiatePos(m, dx_.data(), 1.0, qpos_eq_.data(), d->qpos);
+  for (int i = 0; i < nv; ++i) dx_[nv + i] = d->qvel[i];
+  u_.noalias() = -gain_ * dx_;
   for (size_t i = 0; i < u0_.size(); ++i) {
-    action[i] =
-        static_cast<float>(std::clamp(u0_[i] + u[static_cast<Eigen::Index>(i)], low_[i], high_[i]));
+    action[i] = static_cast<float>(
+        std::clamp(u0_[i] + u_[static_cast<Eigen::Index>(i)], low_[i], high_[i]));
   }
 }
 

@@ -51,7 +51,8 @@ class BalanceLqr final : public Demonstrator {
   std::vector<double> qpos_eq_;  // the equilibrium pose
   std::vector<double> u0_;       // its holding controls
   std::vector<double> low_, high_;
-  Eigen::MatrixXd gain_;  // nu × 2nv
+  Eigen::MatrixXd gain_;    // nu × 2nv
+  Eigen::VectorXd dx_, u_;  // Act's scratch: the state deviation and the feedback
 };
 
 }  // namespace apprentice::demo_tools
