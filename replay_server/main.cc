@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
     if (shard > 0) service_config.demos_path.clear();
     const std::string run = runtime::RunName(config);
     const std::string replay_id = runtime::ReadDdsTrust(config).replay_id;
+    service_config.shard = shard;
+    service_config.replay_id = replay_id;  // peers' rate-limiter counts only from <replay_id>-K
     dds::Node node(
         {runtime::DomainId(config), run,
          runtime::SenderId(common, replay::ShardSenderId(replay_id.empty() ? "replay" : replay_id,

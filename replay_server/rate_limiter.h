@@ -17,6 +17,16 @@
 // Samples that touch only demonstrations (min_demo_fraction 1) are not rate limited: they
 // consume no collected data.
 //
+// Shards (shards = N > 1): the limit holds for the run, not for each shard. inserts and samples
+// in diff are the run's: this table's own plus its peer shards' last reported counts
+// (SetPeerCounts), and the diff range is centred on the union's fill-up, spi · N · min_size (each
+// shard fills min_size_to_sample before it can be sampled). Every shard then admits and blocks on
+// the same diff, as one server's table does, so actors feed their shards at their own speed
+// whatever each shard's share of the samples (which follows priority mass), and a shard whose
+// actors stopped holds nobody back. The bounds checks below are the same: they involve only the
+// width of the range. A peer's counts arrive ~20 ms late; the views converge once counts stop
+// changing, so the deadlock argument is that of one table.
+//
 // Thread-safety: none; the table calls it under its mutex. Cost O(1).
 #pragma once
 
@@ -29,11 +39,12 @@ namespace apprentice::replay {
 struct RateLimiterOptions {
   double samples_per_insert = 0.0;  // ≤ 0: no ratio, only the minimum size (Reverb's MinSize)
   uint64_t min_size_to_sample = 1;
-  double error_buffer = 0.0;        // used when samples_per_insert > 0
+  double error_buffer = 0.0;  // used when samples_per_insert > 0
   // Largest insert (steps) and sample (sequences) the table will ask about.
   uint64_t max_insert_steps = 1;
   uint64_t max_sample_batch = 1;
   uint64_t capacity = std::numeric_limits<uint64_t>::max();  // agent capacity of the table
+  uint32_t shards = 1;  // the run's replay shards (replay.shards)
 };
 
 class RateLimiter {
@@ -47,11 +58,23 @@ class RateLimiter {
   void Sampled(uint64_t sequences) { samples_ += sequences; }
   void Deleted(uint64_t steps) { deletes_ += steps; }
 
-  double diff() const { return static_cast<double>(inserts_) * spi_ - static_cast<double>(samples_); }
+  // The peer shards' counts, summed (shards > 1; replaces the previous sums).
+  void SetPeerCounts(uint64_t inserts, uint64_t samples) {
+    peer_inserts_ = inserts;
+    peer_samples_ = samples;
+  }
+  // Run-wide: this table's counts plus its peers'.
+  double diff() const {
+    return static_cast<double>(inserts_ + peer_inserts_) * spi_ -
+           static_cast<double>(samples_ + peer_samples_);
+  }
   double min_diff() const { return min_diff_; }
   double max_diff() const { return max_diff_; }
+  // This table's own counts (what a checkpoint keeps; peers report theirs again).
   uint64_t inserts() const { return inserts_; }
   uint64_t samples() const { return samples_; }
+  uint64_t peer_inserts() const { return peer_inserts_; }
+  uint64_t peer_samples() const { return peer_samples_; }
   uint64_t deletes() const { return deletes_; }
   const RateLimiterOptions& options() const { return options_; }
   // For checkpoint restore.
@@ -70,6 +93,8 @@ class RateLimiter {
   uint64_t inserts_ = 0;
   uint64_t samples_ = 0;
   uint64_t deletes_ = 0;
+  uint64_t peer_inserts_ = 0;
+  uint64_t peer_samples_ = 0;
 };
 
 }  // namespace apprentice::replay

@@ -18,8 +18,10 @@
 #include "core/dds/writer_pin.h"
 #include "core/demos/reader.h"
 #include "core/envs/registry.h"
+#include "core/replay/shards.h"
 #include "core/runtime/config_check.h"
 #include "replay_server/checkpoint.h"
+#include "replay_server/shard_fairness.h"
 
 namespace apprentice::replay {
 namespace {
@@ -152,6 +154,7 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
                                {"chunks the DDS reader holds while the rate limiter waits", 1});
   c.serve_threads = r.Get<int>("serve_threads", c.serve_threads,
                                {"threads drawing sample batches in parallel", 1, 64});
+  c.shards = ReadReplayShards(config);
   const uint64_t run_seed = config.Get<uint64_t>("run.seed", 1);
   for (const char* name : {"prioritized", "uniform"}) {
     const std::string key = std::string("tables.") + name;
@@ -161,6 +164,7 @@ ReplayServiceConfig ReplayServiceConfigFrom(const Config& config) {
     // valid.
     TableOptions table =
         TableOptionsFrom(r.Section(key), name, c.obs_dim, c.act_dim, run_seed ^ Fnv1a64(name));
+    table.rate_limiter.shards = static_cast<uint32_t>(c.shards);
     if (enabled) c.tables.push_back(std::move(table));
   }
   return c;
@@ -180,7 +184,13 @@ ReplayService::ReplayService(dds::Node& node, ReplayServiceConfig config)
     spdlog::info("loaded {} demonstration steps ({} of the file's {} episodes) from {}",
                  demos.size(), demos.Episodes().size(), all.Episodes().size(), config_.demos_path);
   }
-  for (const TableOptions& o : config_.tables) {
+  if (config_.shards < 1 || config_.shards > kMaxReplayShards || config_.shard < 0 ||
+      config_.shard >= config_.shards) {
+    throw Error(ErrorCode::kConfig, "replay: shard " + std::to_string(config_.shard) + " of " +
+                                        std::to_string(config_.shards));
+  }
+  for (TableOptions o : config_.tables) {
+    o.rate_limiter.shards = static_cast<uint32_t>(config_.shards);  // run-wide with shards
     tables_.push_back(std::make_unique<Table>(o, have_demos ? &demos : nullptr));
   }
   if (tables_.empty()) {
@@ -231,6 +241,9 @@ void ReplayService::Start() {
   for (int i = 0; i < config_.serve_threads; ++i) threads_.emplace_back([this] { ServeLoop(); });
   threads_.emplace_back([this] { PriorityLoop(); });
   threads_.emplace_back([this] { StatsLoop(); });
+  bool limited = false;
+  for (auto& t : tables_) limited |= t->options().rate_limiter.samples_per_insert > 0.0;
+  if (config_.shards > 1 && limited) threads_.emplace_back([this] { LimiterLoop(); });
 }
 
 void ReplayService::Stop() {
@@ -537,7 +550,13 @@ void ReplayService::StatsLoop() {
       extra(s.name + ".weight_sum", s.weight_mean * static_cast<double>(s.size));
       extra(s.name + ".demo_weight_sum", s.demo_weight_sum);
       extra(s.name + ".priority_updates", static_cast<double>(s.priority_updates));
+      if (config_.shards > 1) {
+        // What the run-wide rate limiter counts: this shard's and its peers' (rate_limiter.h).
+        extra(s.name + ".run_inserts", static_cast<double>(s.limiter_inserts + s.peer_inserts));
+        extra(s.name + ".run_samples", static_cast<double>(s.limiter_samples + s.peer_samples));
+      }
     }
+    if (config_.shards > 1) extra("limiter.defer_s", static_cast<double>(defer_ms_.load()) / 1e3);
     const RateWindow::Rates rates = window.Update(total, std::chrono::steady_clock::now());
     std::vector<std::string> reject_names;
     std::vector<double> reject_values;
@@ -573,6 +592,96 @@ void ReplayService::StatsLoop() {
     dds::Borrow(msg.rejects, rejects);
     dds::Borrow(msg.extra, extras);
     writer.Write(msg);
+  }
+}
+
+// Every limiter_period: this shard's counts out, one sample per rate-limited table; the peers'
+// in, each shard's newest accepted counts kept, their sums handed to the tables with whether
+// this shard should hold its inserts back for a slower waiting peer (shard_fairness.h). A peer
+// that stopped keeps its last counts (its steps are still in the union, its samples were taken);
+// a restarted one (a new incarnation) replaces them with its restored ones.
+void ReplayService::LimiterLoop() {
+  const int shards = config_.shards;
+  dds::Writer<dds::ReplayLimiterCounts> writer(node_);
+  dds::Reader<dds::ReplayLimiterCounts> reader(node_);
+  dds::Validator<dds::ReplayLimiterCounts> validator(node_.run_id(), Limits(config_),
+                                                     &dds_rejects_);
+  std::vector<dds::WriterPin> pins;
+  for (int k = 0; k < shards; ++k) {
+    pins.emplace_back(config_.replay_id.empty() ? "" : ShardSenderId(config_.replay_id, k, shards));
+  }
+  struct Limited {
+    Table* table;
+    std::vector<Table::LimiterCounts> peers;  // shard k's newest counts
+    ShardFairness fairness;
+  };
+  std::vector<Limited> limited;
+  for (auto& t : tables_) {
+    if (t->options().rate_limiter.samples_per_insert > 0.0)
+      limited.push_back({t.get(), std::vector<Table::LimiterCounts>(shards),
+                         ShardFairness({.shard = config_.shard, .shards = shards})});
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  // The peers' sums and the fairness verdict to the table (its waiters wake on a change).
+  auto hand_over = [&](Limited& l, double now) {
+    Table::LimiterCounts sum;
+    for (const Table::LimiterCounts& c : l.peers) {
+      sum.inserts += c.inserts;
+      sum.samples += c.samples;
+    }
+    const bool defer = l.fairness.Defer(now);
+    l.table->SetPeerCounts(sum, defer);
+    return defer;
+  };
+  auto next_publish = std::chrono::steady_clock::now();
+  while (running_) {
+    if (std::chrono::steady_clock::now() >= next_publish) {
+      bool deferring = false;
+      for (Limited& l : limited) {
+        const Table::LimiterCounts own = l.table->OwnLimiterCounts();
+        dds::ReplayLimiterCounts msg{};
+        msg.shard = static_cast<uint32_t>(config_.shard);
+        msg.shards = static_cast<uint32_t>(shards);
+        dds::SetString(msg.table, l.table->options().name);
+        msg.inserts = own.inserts;
+        msg.samples = own.samples;
+        msg.waiting_inserts = own.waiting_inserts;
+        writer.Write(msg);
+        const double now = seconds();
+        l.fairness.Heard(config_.shard, now, own.inserts, own.waiting_inserts > 0);
+        deferring |= hand_over(l, now);
+      }
+      if (deferring) defer_ms_ += static_cast<uint64_t>(config_.limiter_period.count());
+      next_publish = std::chrono::steady_clock::now() + config_.limiter_period;
+    }
+    const auto wait =
+        std::chrono::duration_cast<milliseconds>(next_publish - std::chrono::steady_clock::now());
+    if (!reader.Wait(std::max(wait, milliseconds(1)))) continue;
+    reader.TakeWithInfo([&](const dds::ReplayLimiterCounts& s, const dds_sample_info_t& info) {
+      if (dds::GetString(s.header.sender_id) == node_.sender_id()) return;  // our own
+      if (s.shards != static_cast<uint32_t>(shards) || s.shard >= s.shards ||
+          static_cast<int>(s.shard) == config_.shard) {
+        dds_rejects_.Add(RejectReason::kBadField);
+        return;
+      }
+      dds::WriterPin& pin = pins[s.shard];
+      if (auto r = pin.Check(s.header, info.publication_handle,
+                             [&] { return reader.WriterMatched(pin.writer()); })) {
+        dds_rejects_.Add(r->reason);
+        return;
+      }
+      if (!validator.Accept(s)) return;
+      pin.Adopt(s.header, info.publication_handle);
+      for (Limited& l : limited) {
+        if (l.table->options().name != dds::GetString(s.table)) continue;
+        l.peers[s.shard] = {s.inserts, s.samples, s.waiting_inserts};
+        l.fairness.Heard(static_cast<int>(s.shard), seconds(), s.inserts, s.waiting_inserts > 0);
+      }
+    });
+    for (Limited& l : limited) hand_over(l, seconds());
   }
 }
 

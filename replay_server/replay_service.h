@@ -3,15 +3,15 @@
 // calls happens here, once.
 //
 // Threads (started by Start(), joined by Stop()): one per input topic — chunks, sample
-// requests, priority updates —, serve_threads that answer sample requests, and one for stats
-// (about 1 Hz). Every received sample is
-// validated (core/dds/validation.h: run id, sequence, content) and rejects are counted per
-// reason; tables validate chunk content again against their own dims. Every sample request gets
-// a reply: OK, NOT_READY (timeout), BAD_REQUEST or SHUTTING_DOWN — never silence. The request
-// thread validates and queues requests; the serving threads draw the batches in parallel (tables
-// sample under a shared lock, table.h) and write the replies through one writer (the learner
-// pins the replay's writer), so a request never waits behind another one's rate-limiter wait
-// (at most min(timeout_ms, max_request_wait)) or its copy. Replies may leave out of request
+// requests, priority updates —, serve_threads that answer sample requests, one for stats
+// (about 1 Hz), and in a sharded run one that exchanges rate-limiter counts with the peer shards.
+// Every received sample is validated (core/dds/validation.h: run id, sequence, content) and rejects
+// are counted per reason; tables validate chunk content again against their own dims. Every sample
+// request gets a reply: OK, NOT_READY (timeout), BAD_REQUEST or SHUTTING_DOWN — never silence. The
+// request thread validates and queues requests; the serving threads draw the batches in parallel
+// (tables sample under a shared lock, table.h) and write the replies through one writer (the
+// learner pins the replay's writer), so a request never waits behind another one's rate-limiter
+// wait (at most min(timeout_ms, max_request_wait)) or its copy. Replies may leave out of request
 // order; requesters match them by request_id.
 //
 // Thread-safety: Start/Stop/Checkpoint from one controlling thread; Checkpoint() may run while
@@ -62,6 +62,15 @@ struct ReplayServiceConfig {
   // the request thread stops taking more (the rest wait in the DDS reader).
   int serve_threads = 2;
   size_t max_queued_requests = 64;
+  // Shards (replay.shards > 1): this server's shard and the run's count. The tables' rate limiters
+  // then hold for the run: every shard publishes its counts (apprentice_replay_limiter, every
+  // limiter_period) and adds its peers' (rate_limiter.h, "Shards"). Peers' counts are taken only
+  // from the sender ids <replay_id>-<k> (replay_id ""; any sender, each shard's first writer
+  // pinned).
+  int shard = 0;
+  int shards = 1;
+  std::string replay_id;
+  std::chrono::milliseconds limiter_period{20};
 };
 
 // Reads the `replay` section (see replay_server/README.md for the keys). Error(kConfig).
@@ -99,6 +108,7 @@ class ReplayService {
   void Serve(const dds::SampleRequest& req, const std::string& bad_message, SampleBatch* batch);
   void PriorityLoop();
   void StatsLoop();
+  void LimiterLoop();  // shards > 1 with a rate-limited table only
 
   dds::Node& node_;
   ReplayServiceConfig config_;
@@ -123,6 +133,7 @@ class ReplayService {
   bool requests_done_ = false;  // the request thread has ended: serving threads drain and end
   std::mutex writer_mu_;        // one reply writer (dds::Writer is single-threaded)
   std::unique_ptr<dds::Writer<dds::SampleReply>> reply_writer_;
+  std::atomic<uint64_t> defer_ms_{0};  // time the limiter thread held inserts back (fairness)
 };
 
 }  // namespace apprentice::replay

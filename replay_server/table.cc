@@ -137,11 +137,18 @@ InsertResult Table::Insert(const ChunkView& chunk, std::chrono::milliseconds tim
   std::unique_lock lock(mu_);
   if (bad) return reject(bad->reason, bad->message);
   const uint64_t steps = chunk.num_steps;
-  auto admitted = [&] { return closed_ || limiter_.CanInsert(storage_->agent_size(), steps); };
+  auto admitted = [&] {
+    if (closed_) return true;
+    const uint64_t size = storage_->agent_size();
+    if (defer_inserts_ && size + steps > limiter_.options().min_size_to_sample) return false;
+    return limiter_.CanInsert(size, steps);
+  };
   if (!admitted()) {
     ++stats_.rate_limiter_waits;
     const auto start = Clock::now();
+    ++waiting_inserts_;
     const bool ok = cv_.wait_for(lock, timeout, admitted);
+    --waiting_inserts_;
     stats_.rate_limiter_wait_s += std::chrono::duration<double>(Clock::now() - start).count();
     if (!ok) return reject(RejectReason::kRateLimited, "rate limiter: " + limiter_.Describe());
   }
@@ -331,6 +338,10 @@ TableStats Table::StatsLocked() const {
   s.priority_max = max_priority_;
   s.beta = beta_(stats_.batches);
   s.rate_limiter_diff = limiter_.diff();
+  s.limiter_inserts = limiter_.inserts();
+  s.limiter_samples = limiter_.samples();
+  s.peer_inserts = limiter_.peer_inserts();
+  s.peer_samples = limiter_.peer_samples();
   return s;
 }
 
@@ -342,6 +353,23 @@ void Table::AddLostToRestarts(uint64_t steps) {
 TableStats Table::Stats() const {
   std::lock_guard lock(mu_);
   return StatsLocked();
+}
+
+Table::LimiterCounts Table::OwnLimiterCounts() const {
+  std::lock_guard lock(mu_);
+  return {limiter_.inserts(), limiter_.samples(), waiting_inserts_};
+}
+
+void Table::SetPeerCounts(LimiterCounts peers, bool defer_inserts) {
+  {
+    std::lock_guard lock(mu_);
+    if (peers.inserts == limiter_.peer_inserts() && peers.samples == limiter_.peer_samples() &&
+        defer_inserts == defer_inserts_)
+      return;
+    limiter_.SetPeerCounts(peers.inserts, peers.samples);
+    defer_inserts_ = defer_inserts;
+  }
+  cv_.notify_all();
 }
 
 TableState Table::Checkpoint() const {

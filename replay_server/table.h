@@ -153,6 +153,17 @@ class Table {
   void Close();
 
   TableStats Stats() const;
+  // The rate limiter's own counts (agent steps admitted, sequences sampled under it), for the
+  // peer shards of a sharded run; SetPeerCounts() takes the sums of the peers' and wakes the
+  // waiters, since the run-wide diff changed (rate_limiter.h, "Shards").
+  struct LimiterCounts {
+    uint64_t inserts = 0, samples = 0;
+    uint32_t waiting_inserts = 0;  // own only: inserts waiting on the rate limiter now
+  };
+  LimiterCounts OwnLimiterCounts() const;
+  // defer_inserts: hold inserts past the fill-up back even where the diff has room, while a
+  // slower peer's inserts wait (shard_fairness.h).
+  void SetPeerCounts(LimiterCounts peers, bool defer_inserts = false);
   // Counts steps that a previous server process took in after its last checkpoint (it died):
   // they are gone, and the counts say so (core/common/persistent_counters.h).
   void AddLostToRestarts(uint64_t steps);
@@ -179,7 +190,9 @@ class Table {
   std::unique_ptr<StepStorage> storage_;
   std::unique_ptr<Selector> selector_;
   RateLimiter limiter_;
-  std::mt19937_64 rng_;  // seeds one generator per batch (batches are drawn in parallel)
+  uint32_t waiting_inserts_ = 0;  // Insert calls waiting on the limiter (under mu_)
+  bool defer_inserts_ = false;    // SetPeerCounts
+  std::mt19937_64 rng_;           // seeds one generator per batch (batches are drawn in parallel)
   double max_priority_;
   TableStats stats_;
   // Change tracking for Changes(), on after its first call.

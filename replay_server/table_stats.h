@@ -31,13 +31,15 @@ struct TableStats {
   uint64_t evicted_key_updates = 0;       // updates for keys no longer held (ignored)
   uint64_t invalid_priority_updates = 0;  // unknown keys; non-finite, negative or > max_priority
   // Step accounting: every agent step an actor had acknowledged is inserted, rejected or lost.
-  uint64_t rejected_steps = 0;    // steps of rejected training chunks (rate-limit retries aside)
-  uint64_t lost_to_restarts = 0;  // steps taken in after the last checkpoint of a server that died
-  double weight_mean = 0.0;       // mean selection weight p^α over live items
-  double demo_weight_sum = 0.0;   // Σ p^α over the demonstrations
-  double priority_max = 0.0;      // largest raw priority seen (new items get it)
-  double beta = 1.0;              // β of the next batch
-  double rate_limiter_diff = 0.0;
+  uint64_t rejected_steps = 0;     // steps of rejected training chunks (rate-limit retries aside)
+  uint64_t lost_to_restarts = 0;   // steps taken in after the last checkpoint of a server that died
+  double weight_mean = 0.0;        // mean selection weight p^α over live items
+  double demo_weight_sum = 0.0;    // Σ p^α over the demonstrations
+  double priority_max = 0.0;       // largest raw priority seen (new items get it)
+  double beta = 1.0;               // β of the next batch
+  double rate_limiter_diff = 0.0;  // run-wide with shards (rate_limiter.h)
+  uint64_t limiter_inserts = 0, limiter_samples = 0;  // the rate limiter's own counts ...
+  uint64_t peer_inserts = 0, peer_samples = 0;        // ... and its peer shards' (shards > 1)
   std::array<uint64_t, kNumRejectReasons> rejects{};
   uint64_t total_rejects() const {
     uint64_t n = 0;

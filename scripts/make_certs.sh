@@ -88,7 +88,7 @@ domains_xml() { printf '%s<domains><id_range><min>0</min><max>%d</max></id_range
 weights=apprentice_policy_weights disc_weights=apprentice_discriminator_weights
 chunks=apprentice_trajectory request=apprentice_sample_request reply=apprentice_sample_reply
 priority=apprentice_priority_update run_config=apprentice_run_config control=apprentice_control
-episodes=apprentice_episodes
+episodes=apprentice_episodes limiter=apprentice_replay_limiter
 stats=(apprentice_learner_stats apprentice_actor_stats apprentice_replay_stats apprentice_discriminator_stats)
 readable_by_all=("${stats[@]}" "$episodes" "$control" "$run_config")
 
@@ -184,7 +184,7 @@ if [ ! -s "$dir/permissions.p7s" ]; then
   <permissions>
 EOF
     grant learner "$weights $request $priority $run_config apprentice_learner_stats" "$reply $chunks $disc_weights"
-    grant replay "$reply apprentice_replay_stats" "$request $priority $chunks"
+    grant replay "$reply apprentice_replay_stats $limiter" "$request $priority $chunks $limiter"
     grant discriminator "$disc_weights apprentice_discriminator_stats" "$chunks"
     grant actor "$chunks $episodes apprentice_actor_stats" "$weights $disc_weights"
     grant evaluator "$episodes apprentice_actor_stats" "$weights $disc_weights"

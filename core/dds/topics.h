@@ -21,6 +21,7 @@ using DiscriminatorWeights = apprentice_msg_DiscriminatorWeights;
 using SampleRequest = apprentice_msg_SampleRequest;
 using SampleReply = apprentice_msg_SampleReply;
 using PriorityUpdate = apprentice_msg_PriorityUpdate;
+using ReplayLimiterCounts = apprentice_msg_ReplayLimiterCounts;
 using RunConfig = apprentice_msg_RunConfig;
 using Control = apprentice_msg_Control;
 using LearnerStats = apprentice_msg_LearnerStats;
@@ -54,6 +55,9 @@ APPRENTICE_TOPIC(apprentice_msg_DiscriminatorWeights, "apprentice_discriminator_
 APPRENTICE_TOPIC(apprentice_msg_SampleRequest, "apprentice_sample_request", TopicKind::kStream);
 APPRENTICE_TOPIC(apprentice_msg_SampleReply, "apprentice_sample_reply", TopicKind::kStream);
 APPRENTICE_TOPIC(apprentice_msg_PriorityUpdate, "apprentice_priority_update", TopicKind::kStream);
+// Best effort: a lost sample is replaced by the next one 20 ms later.
+APPRENTICE_TOPIC(apprentice_msg_ReplayLimiterCounts, "apprentice_replay_limiter",
+                 TopicKind::kStats);
 APPRENTICE_TOPIC(apprentice_msg_RunConfig, "apprentice_run_config", TopicKind::kLatest);
 APPRENTICE_TOPIC(apprentice_msg_Control, "apprentice_control", TopicKind::kControl);
 APPRENTICE_TOPIC(apprentice_msg_LearnerStats, "apprentice_learner_stats", TopicKind::kStats);

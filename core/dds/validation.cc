@@ -241,6 +241,15 @@ std::optional<Rejection> CheckContent(const PriorityUpdate& s, const ValidationL
   return nullopt;
 }
 
+std::optional<Rejection> CheckContent(const ReplayLimiterCounts& s, const ValidationLimits&) {
+  // 64: kMaxReplayShards (core/replay/shards.h, which core/dds does not depend on).
+  if (s.shards < 2 || s.shards > 64 || s.shard >= s.shards)
+    return Reject(RejectReason::kBadField,
+                  "shard " + std::to_string(s.shard) + " of " + std::to_string(s.shards));
+  if (GetString(s.table).empty()) return Reject(RejectReason::kBadField, "no table name");
+  return nullopt;
+}
+
 std::optional<Rejection> CheckContent(const RunConfig& s, const ValidationLimits& l) {
   if (s.config_yaml == nullptr) return Reject(RejectReason::kBadField, "no config text");
   if (strnlen(s.config_yaml, l.max_config_bytes + 1) > l.max_config_bytes)

@@ -64,6 +64,7 @@ std::optional<Rejection> CheckContent(const DiscriminatorWeights& s, const Valid
 std::optional<Rejection> CheckContent(const SampleRequest& s, const ValidationLimits& l);
 std::optional<Rejection> CheckContent(const SampleReply& s, const ValidationLimits& l);
 std::optional<Rejection> CheckContent(const PriorityUpdate& s, const ValidationLimits& l);
+std::optional<Rejection> CheckContent(const ReplayLimiterCounts& s, const ValidationLimits& l);
 std::optional<Rejection> CheckContent(const RunConfig& s, const ValidationLimits& l);
 std::optional<Rejection> CheckContent(const Control& s, const ValidationLimits& l);
 std::optional<Rejection> CheckContent(const LearnerStats& s, const ValidationLimits& l);

@@ -181,6 +181,10 @@ void DdsSamples() {
   Sample(11, "replay_stats", rs);
   dds::DiscriminatorStats ds{};
   Sample(12, "discriminator_stats", ds);
+  dds::ReplayLimiterCounts lc{};
+  dds::SetString(lc.table, "prioritized");
+  lc.shards = 2;
+  Sample(13, "replay_limiter", lc);
 
   // The chunk validation target's own layout (fuzz_chunk_validation.cc).
   const auto& c = chunk.chunk;

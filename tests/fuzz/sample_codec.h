@@ -180,6 +180,11 @@ void Fields(V& v, dds::PriorityUpdate& s) {
   v.Seq(s.priorities);
 }
 template <typename V>
+void Fields(V& v, dds::ReplayLimiterCounts& s) {
+  Fields(v, s.header);
+  v.Str(s.table);
+}
+template <typename V>
 void Fields(V& v, dds::RunConfig& s) {
   Fields(v, s.header);
   v.Str(s.config_yaml);
@@ -217,7 +222,7 @@ void Fields(V& v, dds::DiscriminatorStats& s) {
 // Topic numbers of the encoding (its first byte, modulo kNumTopics).
 template <typename F>
 void WithTopic(unsigned index, F&& f) {
-  switch (index % 13) {
+  switch (index % 14) {
     case 0:
       return f(dds::TrajectoryChunk{});
     case 1:
@@ -242,8 +247,10 @@ void WithTopic(unsigned index, F&& f) {
       return f(dds::ActorStats{});
     case 11:
       return f(dds::ReplayStats{});
-    default:
+    case 12:
       return f(dds::DiscriminatorStats{});
+    default:
+      return f(dds::ReplayLimiterCounts{});
   }
 }
 

@@ -66,7 +66,7 @@ TEST(InteropQosTest, EveryTopicsReadersWritersAndTopicCarryXcdr1) {
   Node node({0, testing::UniqueRunId("interop-qos"), "qos-test"});
   ExpectAll<TrajectoryChunk, EpisodeResult, PolicyWeights, DiscriminatorWeights, SampleRequest,
             SampleReply, PriorityUpdate, RunConfig, Control, LearnerStats, ActorStats, ReplayStats,
-            DiscriminatorStats>(node);
+            DiscriminatorStats, ReplayLimiterCounts>(node);
 }
 
 }  // namespace

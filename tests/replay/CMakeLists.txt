@@ -1,6 +1,7 @@
 # Replay server tests: one binary per source file of replay_server/.
 foreach(name sum_tree min_tree prioritized_selector uniform_selector beta_schedule
-             chunk_validation step_storage rate_limiter table priority_bounds checkpoint)
+             chunk_validation step_storage rate_limiter shard_fairness table priority_bounds
+             checkpoint)
   apprentice_test(replay_${name}_test SOURCES ${name}_test.cc DEPS apprentice_replay
     LABELS unit TIMEOUT 60)
 endforeach()
@@ -9,6 +10,9 @@ apprentice_test(replay_table_concurrency_test SOURCES table_concurrency_test.cc
   DEPS apprentice_replay LABELS unit TIMEOUT 120)
 apprentice_test(replay_service_test SOURCES replay_service_test.cc DEPS apprentice_replay_service
   LABELS unit TIMEOUT 60)
+# Two shards of one run over loopback DDS: the run-wide rate limiter.
+apprentice_test(replay_shards_test SOURCES replay_shards_test.cc
+  DEPS apprentice_replay_service apprentice_replay_shards LABELS unit TIMEOUT 60)
 
 # Across processes: the real server, a fake actor and a fake learner over loopback DDS.
 apprentice_executable(replay_fake_actor SOURCES replay_fake_actor.cc DEPS apprentice_dds CLI11::CLI11)

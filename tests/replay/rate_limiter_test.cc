@@ -44,7 +44,7 @@ TEST(RateLimiterTest, SampleToInsertRatioSemantics) {
   EXPECT_FALSE(rl.CanInsert(10, 4));
   rl.Inserted(3);  // diff 26
   EXPECT_FALSE(rl.CanInsert(13, 1));
-  rl.Sampled(2);   // diff 24
+  rl.Sampled(2);  // diff 24
   EXPECT_TRUE(rl.CanInsert(13, 1));
   rl.Sampled(10);  // diff 14
   EXPECT_FALSE(rl.CanSample(13, 1));
@@ -92,6 +92,120 @@ TEST(RateLimiterTest, AcceptedBoundsNeverDeadlock) {
       rl.Sampled(rl.CanSample(size, b) ? b : 256);
     }
   }
+}
+
+// Two shards, each limiter told the other's counts after every step (the exchange without its
+// delay: shard_fairness_test.cc has the delay), and the learner drawing 90 % of its samples from
+// shard 0 (its priority mass is larger).
+// Run-wide, both shards' actors insert at the same pace and the run's ratio holds; limited each
+// on its own (shards 1), shard 1's inserts follow its 10 % of the samples.
+struct TwoShards {
+  RateLimiter a, b;
+  uint64_t size_a = 0, size_b = 0;
+  explicit TwoShards(uint32_t shards) : a(Options(shards)), b(Options(shards)) {}
+  static RateLimiterOptions Options(uint32_t shards) {
+    RateLimiterOptions o = Ratio(2.0, 10, 40.0, 4, 8);
+    o.shards = shards;
+    return o;
+  }
+  void Exchange(bool run_wide) {
+    if (!run_wide) return;
+    a.SetPeerCounts(b.inserts(), b.samples());
+    b.SetPeerCounts(a.inserts(), a.samples());
+  }
+  // One round: each shard's actor offers a chunk of 4, then the learner asks for a batch of 8
+  // from shard 0 nine times in ten.
+  void Round(int round, bool run_wide, bool b_alive = true) {
+    // Who offers first alternates, as the waiting chunks of one server race for the room.
+    for (int i = 0; i < 2; ++i) {
+      if ((round + i) % 2 == 0 && a.CanInsert(size_a, 4)) a.Inserted(4), size_a += 4;
+      if ((round + i) % 2 == 1 && b_alive && b.CanInsert(size_b, 4)) b.Inserted(4), size_b += 4;
+      Exchange(run_wide);
+    }
+    RateLimiter& from = (round % 10 != 0 || !b_alive) ? a : b;
+    const uint64_t size = &from == &a ? size_a : size_b;
+    if (from.CanSample(size, 8)) from.Sampled(8);
+    Exchange(run_wide);
+  }
+};
+
+TEST(RateLimiterTest, ShardsCentreTheRangeOnTheUnionsFillUp) {
+  RateLimiterOptions o = Ratio(2.0, 10, 6.0);
+  o.shards = 2;
+  RateLimiter rl(o);
+  EXPECT_DOUBLE_EQ(rl.min_diff(), 34.0);  // 2 · 2 · 10 ∓ 6
+  EXPECT_DOUBLE_EQ(rl.max_diff(), 46.0);
+  rl.Inserted(10);
+  EXPECT_FALSE(rl.CanSample(10, 1)) << "the other shard has not filled yet";
+  rl.SetPeerCounts(10, 0);
+  EXPECT_TRUE(rl.CanSample(10, 6));
+  EXPECT_FALSE(rl.CanSample(10, 7));
+  rl.SetPeerCounts(10, 6);  // the peer served those 6
+  EXPECT_FALSE(rl.CanSample(10, 1));
+  EXPECT_TRUE(rl.CanInsert(10, 6));
+  EXPECT_FALSE(rl.CanInsert(10, 7));
+  EXPECT_EQ(rl.inserts(), 10u);  // own counts stay own (checkpoints)
+  EXPECT_EQ(rl.peer_inserts(), 10u);
+}
+
+TEST(RateLimiterTest, RunWideLimitGivesShardsEqualInsertsWhateverTheirShareOfSamples) {
+  TwoShards run_wide(2), per_shard(1);
+  for (int r = 0; r < 20000; ++r) {
+    run_wide.Round(r, true);
+    per_shard.Round(r, false);
+  }
+  const double a = run_wide.a.inserts(), b = run_wide.b.inserts();
+  EXPECT_GT(a + b, 20000.0) << "the run stalled";
+  EXPECT_NEAR(b / (a + b), 0.5, 0.01) << a << " vs " << b;
+  // The run's samples per insert: 2, within the error buffer.
+  const double diff =
+      2.0 * (a + b) - static_cast<double>(run_wide.a.samples() + run_wide.b.samples());
+  EXPECT_GE(diff, run_wide.a.min_diff() - 8);
+  EXPECT_LE(diff, run_wide.a.max_diff());
+  // Each shard on its own: shard 1 gets about its 10 % of the samples' worth of inserts.
+  const double pa = per_shard.a.inserts(), pb = per_shard.b.inserts();
+  EXPECT_LT(pb / (pa + pb), 0.2) << pa << " vs " << pb;
+}
+
+TEST(RateLimiterTest, RunWideLimitGoesOnWhenOneShardsActorsStop) {
+  TwoShards t(2);
+  for (int r = 0; r < 200; ++r) t.Round(r, true);  // both fill up
+  ASSERT_GE(t.size_b, 10u);
+  const uint64_t a_before = t.a.inserts(), samples_before = t.a.samples();
+  for (int r = 0; r < 10000; ++r) t.Round(r, true, /*b_alive=*/false);
+  EXPECT_GT(t.a.inserts() - a_before, 8000u) << "shard 0's actors were held back";
+  EXPECT_GT(t.a.samples() - samples_before, 16000u) << "sampling stalled";
+}
+
+// Run-wide with stale views (each shard hears the other's counts only every few steps): from
+// any state with the views brought up to date, a largest insert or a largest sample is
+// admitted somewhere.
+TEST(RateLimiterTest, RunWideBoundsNeverDeadlockOnceViewsAgree) {
+  RateLimiterOptions o = Ratio(8.0, 1000, 392.0, 50, 256);
+  o.shards = 2;
+  RateLimiter s[2] = {RateLimiter(o), RateLimiter(o)};
+  uint64_t size[2] = {0, 0};
+  uint64_t seed = 7;
+  for (int step = 0; step < 200000; ++step) {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    const int k = (seed >> 62) & 1;
+    const uint64_t n = 1 + (seed >> 33) % 50, b = 1 + (seed >> 40) % 256;
+    if (step % 7 == 0) {
+      s[0].SetPeerCounts(s[1].inserts(), s[1].samples());
+      s[1].SetPeerCounts(s[0].inserts(), s[0].samples());
+      bool any = false;
+      for (int j = 0; j < 2; ++j)
+        any |= s[j].CanInsert(size[j], 50) || s[j].CanSample(size[j], 256);
+      ASSERT_TRUE(any) << "stuck at step " << step;
+    }
+    if ((seed >> 20) & 1) {
+      if (s[k].CanInsert(size[k], n))
+        s[k].Inserted(n), size[k] = std::min<uint64_t>(size[k] + n, 1000);
+    } else if (s[k].CanSample(size[k], b)) {
+      s[k].Sampled(b);
+    }
+  }
+  EXPECT_GT(s[0].samples() + s[1].samples(), 1000u);
 }
 
 }  // namespace
