@@ -68,6 +68,21 @@ TableOptions TableOptionsFrom(const Config& c, const std::string& name, uint32_t
   return o;
 }
 
+// A sample from the writer `pin` holds (or may take over), then valid: the pin moves only for a
+// valid sample, so a malformed one never takes it. Rejects are counted by reason.
+template <typename T>
+bool AcceptPinned(dds::WriterPin& pin, dds::Validator<T>& validator, dds::Reader<T>& reader,
+                  const T& s, const dds_sample_info_t& info, dds::RejectCounters& rejects) {
+  if (auto r = pin.Check(s.header, info.publication_handle,
+                         [&] { return reader.WriterMatched(pin.writer()); })) {
+    rejects.Add(r->reason);
+    return false;
+  }
+  if (!validator.Accept(s)) return false;
+  pin.Adopt(s.header, info.publication_handle);
+  return true;
+}
+
 dds::ValidationLimits Limits(const ReplayServiceConfig& c) {
   dds::ValidationLimits l;
   l.obs_dim = c.obs_dim;
@@ -491,13 +506,7 @@ void ReplayService::PriorityLoop() {
     if (!reader.Wait(milliseconds(100))) continue;
     reader.TakeWithInfo([&](const dds::PriorityUpdate& s, const dds_sample_info_t& info) {
       // Only the learner's writer: a forged header must not advance its sequence numbers.
-      if (auto r = pin.Check(s.header, info.publication_handle,
-                             [&] { return reader.WriterMatched(pin.writer()); })) {
-        dds_rejects_.Add(r->reason);
-        return;
-      }
-      if (!validator.Accept(s)) return;
-      pin.Adopt(s.header, info.publication_handle);
+      if (!AcceptPinned(pin, validator, reader, s, info, dds_rejects_)) return;
       if (Table* t = table(std::string(dds::GetString(s.table)))) {
         const UpdateResult r = t->UpdatePriorities(dds::View(s.keys), dds::View(s.priorities));
         invalid_priorities += r.invalid;
@@ -667,14 +676,7 @@ void ReplayService::LimiterLoop() {
         dds_rejects_.Add(RejectReason::kBadField);
         return;
       }
-      dds::WriterPin& pin = pins[s.shard];
-      if (auto r = pin.Check(s.header, info.publication_handle,
-                             [&] { return reader.WriterMatched(pin.writer()); })) {
-        dds_rejects_.Add(r->reason);
-        return;
-      }
-      if (!validator.Accept(s)) return;
-      pin.Adopt(s.header, info.publication_handle);
+      if (!AcceptPinned(pins[s.shard], validator, reader, s, info, dds_rejects_)) return;
       for (Limited& l : limited) {
         if (l.table->options().name != dds::GetString(s.table)) continue;
         l.peers[s.shard] = {s.inserts, s.samples, s.waiting_inserts};
