@@ -25,7 +25,7 @@ RateLimiter::RateLimiter(const RateLimiterOptions& o) : options_(o) {
     Impossible("max_insert_steps and max_sample_batch must be >= 1");
   }
   if (!(o.samples_per_insert > 0.0)) {
-    // MinSize limiter: the ratio never blocks.
+    // MinSize limiter: the ratio never blocks, and peers' counts do not matter.
     spi_ = 1.0;
     min_diff_ = -std::numeric_limits<double>::infinity();
     max_diff_ = std::numeric_limits<double>::infinity();
@@ -36,6 +36,7 @@ RateLimiter::RateLimiter(const RateLimiterOptions& o) : options_(o) {
     Impossible("samples_per_insert and error_buffer must be finite, error_buffer >= 0");
   }
   spi_ = o.samples_per_insert;
+  peers_known_ = o.shards <= 1;
   const double offset = spi_ * static_cast<double>(o.min_size_to_sample) * o.shards;
   min_diff_ = offset - o.error_buffer;
   max_diff_ = offset + o.error_buffer;
@@ -65,11 +66,13 @@ RateLimiter::RateLimiter(const RateLimiterOptions& o) : options_(o) {
 
 bool RateLimiter::CanInsert(uint64_t size, uint64_t steps) const {
   if (size + steps <= options_.min_size_to_sample) return true;
+  if (options_.shards > 1 && size < options_.min_size_to_sample) return true;  // fill-up ends
+  if (!peers_known_) return false;
   return diff() + static_cast<double>(steps) * spi_ <= max_diff_;
 }
 
 bool RateLimiter::CanSample(uint64_t size, uint64_t sequences) const {
-  if (size < options_.min_size_to_sample) return false;
+  if (size < options_.min_size_to_sample || !peers_known_) return false;
   return diff() - static_cast<double>(sequences) >= min_diff_;
 }
 
@@ -81,7 +84,10 @@ std::string RateLimiter::Describe() const {
                   std::to_string(options_.min_size_to_sample) + ", diff range [" +
                   std::to_string(min_diff_) + ", " + std::to_string(max_diff_) + "], diff " +
                   std::to_string(diff());
-  if (options_.shards > 1) s += " (run-wide over " + std::to_string(options_.shards) + " shards)";
+  if (options_.shards > 1) {
+    s += " (run-wide over " + std::to_string(options_.shards) + " shards" +
+         (peers_known_ ? ")" : ", waiting to hear every peer)");
+  }
   return s;
 }
 

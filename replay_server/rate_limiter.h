@@ -20,12 +20,19 @@
 // Shards (shards = N > 1): the limit holds for the run, not for each shard. inserts and samples
 // in diff are the run's: this table's own plus its peer shards' last reported counts
 // (SetPeerCounts), and the diff range is centred on the union's fill-up, spi · N · min_size (each
-// shard fills min_size_to_sample before it can be sampled). Every shard then admits and blocks on
-// the same diff, as one server's table does, so actors feed their shards at their own speed
-// whatever each shard's share of the samples (which follows priority mass), and a shard whose
-// actors stopped holds nobody back. The bounds checks below are the same: they involve only the
-// width of the range. A peer's counts arrive ~20 ms late; the views converge once counts stop
-// changing, so the deadlock argument is that of one table.
+// shard fills min_size_to_sample before it can be sampled). Every shard past its fill-up then
+// admits and blocks on the same diff, as one server's table does, whatever its share of the
+// samples (which follows priority mass); a shard whose actors stopped holds nobody back. The
+// bounds checks below are the same: they involve only the width of the range. Differences from
+// one table:
+//   - a shard's fill-up ignores the diff, the chunk that crosses min_size_to_sample included, so
+//     that no peer (a dead one that left the diff high, say) can keep a shard from filling up;
+//     the run's diff can therefore pass max_diff once at the start, by up to spi · (N − 1) ·
+//     min_size (the shards that fill up last), and samples bring it back;
+//   - until every peer's counts have been heard once (SetPeersKnown), nothing past the fill-up
+//     is admitted: after a resume the own counts alone would be far from the run's;
+//   - a peer's counts arrive ~20 ms late. The views converge once counts stop changing, so the
+//     deadlock argument is that of one table.
 //
 // Thread-safety: none; the table calls it under its mutex. Cost O(1).
 #pragma once
@@ -63,6 +70,9 @@ class RateLimiter {
     peer_inserts_ = inserts;
     peer_samples_ = samples;
   }
+  // Every peer has been heard (or has had its chance to be): admissions past the fill-up start.
+  void SetPeersKnown() { peers_known_ = true; }
+  bool peers_known() const { return peers_known_; }
   // Run-wide: this table's counts plus its peers'.
   double diff() const {
     return static_cast<double>(inserts_ + peer_inserts_) * spi_ -
@@ -95,6 +105,7 @@ class RateLimiter {
   uint64_t deletes_ = 0;
   uint64_t peer_inserts_ = 0;
   uint64_t peer_samples_ = 0;
+  bool peers_known_ = true;  // false with shards > 1 and a ratio, until SetPeersKnown()
 };
 
 }  // namespace apprentice::replay

@@ -622,33 +622,50 @@ void ReplayService::LimiterLoop() {
   struct Limited {
     Table* table;
     std::vector<Table::LimiterCounts> peers;  // shard k's newest counts
+    std::vector<bool> heard;                  // shard k's counts arrived at least once
     ShardFairness fairness;
+    bool deferring = false;  // the verdict last handed to the table
   };
   std::vector<Limited> limited;
   for (auto& t : tables_) {
-    if (t->options().rate_limiter.samples_per_insert > 0.0)
+    if (t->options().rate_limiter.samples_per_insert > 0.0) {
       limited.push_back({t.get(), std::vector<Table::LimiterCounts>(shards),
+                         std::vector<bool>(shards, false),
                          ShardFairness({.shard = config_.shard, .shards = shards})});
+      limited.back().heard[config_.shard] = true;
+    }
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
-  // The peers' sums and the fairness verdict to the table (its waiters wake on a change).
+  // The peers' sums, the fairness verdict and whether every peer has been heard (or had
+  // peer_grace to be) to the table; its waiters wake on a change.
   auto hand_over = [&](Limited& l, double now) {
     Table::LimiterCounts sum;
     for (const Table::LimiterCounts& c : l.peers) {
       sum.inserts += c.inserts;
       sum.samples += c.samples;
     }
-    const bool defer = l.fairness.Defer(now);
-    l.table->SetPeerCounts(sum, defer);
-    return defer;
+    const bool known = now >= std::chrono::duration<double>(config_.peer_grace).count() ||
+                       std::all_of(l.heard.begin(), l.heard.end(), [](bool h) { return h; });
+    l.deferring = l.fairness.Defer(now);
+    l.table->SetPeerCounts(sum, l.deferring, known);
   };
   auto next_publish = std::chrono::steady_clock::now();
+  auto last_publish = next_publish;
   while (running_) {
     if (std::chrono::steady_clock::now() >= next_publish) {
-      bool deferring = false;
+      // defer_s: time this shard held inserts back while some of them waited.
+      const auto tick = std::chrono::steady_clock::now();
+      bool held = false;
+      for (Limited& l : limited)
+        held |= l.deferring && l.table->OwnLimiterCounts().waiting_inserts > 0;
+      if (held) {
+        defer_ms_ += static_cast<uint64_t>(
+            std::chrono::duration_cast<milliseconds>(tick - last_publish).count());
+      }
+      last_publish = tick;
       for (Limited& l : limited) {
         const Table::LimiterCounts own = l.table->OwnLimiterCounts();
         dds::ReplayLimiterCounts msg{};
@@ -661,9 +678,8 @@ void ReplayService::LimiterLoop() {
         writer.Write(msg);
         const double now = seconds();
         l.fairness.Heard(config_.shard, now, own.inserts, own.waiting_inserts > 0);
-        deferring |= hand_over(l, now);
+        hand_over(l, now);
       }
-      if (deferring) defer_ms_ += static_cast<uint64_t>(config_.limiter_period.count());
       next_publish = std::chrono::steady_clock::now() + config_.limiter_period;
     }
     const auto wait =
@@ -680,6 +696,7 @@ void ReplayService::LimiterLoop() {
       for (Limited& l : limited) {
         if (l.table->options().name != dds::GetString(s.table)) continue;
         l.peers[s.shard] = {s.inserts, s.samples, s.waiting_inserts};
+        l.heard[s.shard] = true;
         l.fairness.Heard(static_cast<int>(s.shard), seconds(), s.inserts, s.waiting_inserts > 0);
       }
     });

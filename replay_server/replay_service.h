@@ -65,12 +65,14 @@ struct ReplayServiceConfig {
   // Shards (replay.shards > 1): this server's shard and the run's count. The tables' rate limiters
   // then hold for the run: every shard publishes its counts (apprentice_replay_limiter, every
   // limiter_period) and adds its peers' (rate_limiter.h, "Shards"). Peers' counts are taken only
-  // from the sender ids <replay_id>-<k> (replay_id ""; any sender, each shard's first writer
-  // pinned).
+  // from the sender ids <replay_id>-<k> (replay_id "": from any sender claiming the shard; either
+  // way each shard's first writer is pinned).
   int shard = 0;
   int shards = 1;
   std::string replay_id;
   std::chrono::milliseconds limiter_period{20};
+  // Admissions past the fill-up wait until every peer's counts were heard once, or this long.
+  std::chrono::milliseconds peer_grace{5000};
 };
 
 // Reads the `replay` section (see replay_server/README.md for the keys). Error(kConfig).

@@ -37,16 +37,27 @@ void ShardFairness::Heard(int shard, double t, uint64_t inserts, bool waiting) {
   }
 }
 
-bool ShardFairness::Defer(double t) const {
+bool ShardFairness::Defer(double t) {
   const double own = tracks_[options_.shard].rate;
+  bool slower_peer_waits = false;
   for (int j = 0; j < options_.shards; ++j) {
     if (j == options_.shard) continue;
     const Track& p = tracks_[j];
     if (p.heard && p.waiting && t - p.last_t <= options_.fresh_s &&
         p.rate < (1.0 - options_.tolerance) * own)
-      return true;
+      slower_peer_waits = true;
   }
-  return false;
+  if (!slower_peer_waits || t < resume_until_) {
+    deferring_since_ = -1.0;
+    return false;
+  }
+  if (deferring_since_ < 0.0) deferring_since_ = t;
+  if (t - deferring_since_ > options_.tau_s) {  // the cap: let this shard insert for a while
+    deferring_since_ = -1.0;
+    resume_until_ = t + options_.fresh_s;
+    return false;
+  }
+  return true;
 }
 
 }  // namespace apprentice::replay

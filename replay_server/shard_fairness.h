@@ -13,7 +13,12 @@
 // shards that all wait insert at the same pace, and history does not count: a shard whose actors
 // were slow and did not wait does not take everything later to catch up. A shard without waiting
 // inserts (slow actors, or none) and a silent one (dead) hold nobody back. The slowest waiting
-// shard defers to nobody and is held only by the diff, so the limiter's deadlock freedom stands.
+// shard defers to nobody and is held only by the diff, so the limiter's deadlock freedom stands
+// once the shards' views agree; in case they never do (a peer that cannot hear this one, say),
+// a shard holds back for at most tau_s at a time, then not for fresh_s.
+//
+// It equalises shards, not actors: with actors spread unevenly (3 on 2 shards), a waiting shard's
+// actors share its half of the inserts.
 //
 // Times are seconds on one steady clock. Not thread-safe (the limiter thread owns it).
 #pragma once
@@ -38,8 +43,8 @@ class ShardFairness {
   // A shard's counts at time t: its agent steps admitted so far and whether inserts were waiting
   // on its rate limiter (`shard` may be this one).
   void Heard(int shard, double t, uint64_t inserts, bool waiting);
-  // Whether this shard should hold its inserts back at time t.
-  bool Defer(double t) const;
+  // Whether this shard should hold its inserts back at time t (calls come in time order).
+  bool Defer(double t);
   // The recent insert rate (steps/s) of a shard (0 until heard twice).
   double rate(int shard) const { return tracks_[shard].rate; }
 
@@ -53,6 +58,8 @@ class ShardFairness {
   };
   ShardFairnessOptions options_;
   std::vector<Track> tracks_;
+  double deferring_since_ = -1.0;  // start of the current hold (< 0: none)
+  double resume_until_ = -1.0;     // after a capped hold: no hold before this time
 };
 
 }  // namespace apprentice::replay

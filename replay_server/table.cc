@@ -360,13 +360,15 @@ Table::LimiterCounts Table::OwnLimiterCounts() const {
   return {limiter_.inserts(), limiter_.samples(), waiting_inserts_};
 }
 
-void Table::SetPeerCounts(LimiterCounts peers, bool defer_inserts) {
+void Table::SetPeerCounts(LimiterCounts peers, bool defer_inserts, bool peers_known) {
   {
     std::lock_guard lock(mu_);
+    const bool newly_known = peers_known && !limiter_.peers_known();  // known stays known
     if (peers.inserts == limiter_.peer_inserts() && peers.samples == limiter_.peer_samples() &&
-        defer_inserts == defer_inserts_)
+        defer_inserts == defer_inserts_ && !newly_known)
       return;
     limiter_.SetPeerCounts(peers.inserts, peers.samples);
+    if (peers_known) limiter_.SetPeersKnown();
     defer_inserts_ = defer_inserts;
   }
   cv_.notify_all();

@@ -162,8 +162,9 @@ class Table {
   };
   LimiterCounts OwnLimiterCounts() const;
   // defer_inserts: hold inserts past the fill-up back even where the diff has room, while a
-  // slower peer's inserts wait (shard_fairness.h).
-  void SetPeerCounts(LimiterCounts peers, bool defer_inserts = false);
+  // slower peer's inserts wait (shard_fairness.h). peers_known: every peer has been heard (or
+  // its grace period is over), so admissions past the fill-up may start.
+  void SetPeerCounts(LimiterCounts peers, bool defer_inserts = false, bool peers_known = true);
   // Counts steps that a previous server process took in after its last checkpoint (it died):
   // they are gone, and the counts say so (core/common/persistent_counters.h).
   void AddLostToRestarts(uint64_t steps);

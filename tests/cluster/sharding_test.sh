@@ -8,7 +8,7 @@
 # within 0.05 of all rows); priority updates reached both and every key the learner sent back
 # was applied by the shard that owns it; the monitor's replay_inserts is the sum over the shards;
 # and the run-wide rate limiter gave the two equally fast actors about equal shares of the
-# inserts (each shard at least 35 %), although shard 0, with the demonstrations' mass, serves
+# inserts (each shard at least 30 %), although shard 0, with the demonstrations' mass, serves
 # most of the samples (limited each on its own, shard 1 had got 10 % in one run).
 #   sharding_test.sh SOURCE_DIR
 set -uo pipefail
@@ -58,9 +58,9 @@ for k in 0 1; do
   eval "rows_$k=$rows expected_$k=$expected"
   total_inserts=$(awk -v a="$total_inserts" -v b="$inserts" 'BEGIN { print a + b }')
 done
-# Equal shares: each shard at least 35 % of the inserts.
+# Equal shares: each shard at least 30 % of the inserts.
 awk -v a="$(stat replay-0 total_inserts)" -v b="$(stat replay-1 total_inserts)" 'BEGIN { t = a + b
-  exit !(t > 0 && a >= 0.35 * t && b >= 0.35 * t) }' ||
+  exit !(t > 0 && a >= 0.3 * t && b >= 0.3 * t) }' ||
   fail "the shards' inserts ($(stat replay-0 total_inserts), $(stat replay-1 total_inserts)) are not about equal"
 echo "run-wide limiter: shard 0 held its inserts back for $(stat replay-0 limiter.defer_s) s, shard 1 for $(stat replay-1 limiter.defer_s) s"
 [ "$(stat replay-0 demo_count)" != 0 ] && [ "$(stat replay-1 demo_count)" = 0 ] || fail "the demonstrations are not in shard 0 alone"

@@ -102,7 +102,10 @@ TEST(RateLimiterTest, AcceptedBoundsNeverDeadlock) {
 struct TwoShards {
   RateLimiter a, b;
   uint64_t size_a = 0, size_b = 0;
-  explicit TwoShards(uint32_t shards) : a(Options(shards)), b(Options(shards)) {}
+  explicit TwoShards(uint32_t shards) : a(Options(shards)), b(Options(shards)) {
+    a.SetPeersKnown();
+    b.SetPeersKnown();
+  }
   static RateLimiterOptions Options(uint32_t shards) {
     RateLimiterOptions o = Ratio(2.0, 10, 40.0, 4, 8);
     o.shards = shards;
@@ -136,6 +139,11 @@ TEST(RateLimiterTest, ShardsCentreTheRangeOnTheUnionsFillUp) {
   EXPECT_DOUBLE_EQ(rl.min_diff(), 34.0);  // 2 · 2 · 10 ∓ 6
   EXPECT_DOUBLE_EQ(rl.max_diff(), 46.0);
   rl.Inserted(10);
+  rl.SetPeerCounts(10, 0);
+  EXPECT_FALSE(rl.CanSample(10, 1)) << "the peer has not been heard";
+  EXPECT_FALSE(rl.CanInsert(10, 1)) << "past the fill-up before the peer was heard";
+  rl.SetPeersKnown();
+  rl.SetPeerCounts(0, 0);
   EXPECT_FALSE(rl.CanSample(10, 1)) << "the other shard has not filled yet";
   rl.SetPeerCounts(10, 0);
   EXPECT_TRUE(rl.CanSample(10, 6));
@@ -167,6 +175,22 @@ TEST(RateLimiterTest, RunWideLimitGivesShardsEqualInsertsWhateverTheirShareOfSam
   EXPECT_LT(pb / (pa + pb), 0.2) << pa << " vs " << pb;
 }
 
+// A peer that left the run's diff at its maximum (and died, say) cannot keep a shard from filling
+// up: the chunk that crosses min_size_to_sample is admitted whatever the diff.
+TEST(RateLimiterTest, AShardFillsUpWhateverItsPeersLeftInTheDiff) {
+  RateLimiterOptions o = Ratio(2.0, 10, 6.0, 4, 1);
+  o.shards = 2;
+  RateLimiter rl(o);
+  rl.SetPeersKnown();
+  rl.SetPeerCounts(23, 0);  // diff 46 = max_diff
+  EXPECT_TRUE(rl.CanInsert(0, 4));
+  rl.Inserted(8);
+  EXPECT_TRUE(rl.CanInsert(8, 4)) << "the chunk that completes the fill-up";
+  rl.Inserted(4);
+  EXPECT_FALSE(rl.CanInsert(12, 1));
+  EXPECT_TRUE(rl.CanSample(12, 1));
+}
+
 TEST(RateLimiterTest, RunWideLimitGoesOnWhenOneShardsActorsStop) {
   TwoShards t(2);
   for (int r = 0; r < 200; ++r) t.Round(r, true);  // both fill up
@@ -184,6 +208,8 @@ TEST(RateLimiterTest, RunWideBoundsNeverDeadlockOnceViewsAgree) {
   RateLimiterOptions o = Ratio(8.0, 1000, 392.0, 50, 256);
   o.shards = 2;
   RateLimiter s[2] = {RateLimiter(o), RateLimiter(o)};
+  s[0].SetPeersKnown();
+  s[1].SetPeersKnown();
   uint64_t size[2] = {0, 0};
   uint64_t seed = 7;
   for (int step = 0; step < 200000; ++step) {

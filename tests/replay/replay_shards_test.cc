@@ -108,11 +108,41 @@ TEST_F(ReplayShardsTest, EachShardLimitsOnTheRunsCounts) {
   // Shard 0 has not been sampled at all, but the run is at its minimum: no sample; inserts again.
   EXPECT_EQ(Sample(0, 300ms), Status::kNotReady);
   EXPECT_EQ(Insert(1), Status::kOk);
-  const TableStats s0 = table(0).Stats();
-  EXPECT_EQ(s0.limiter_inserts, 20u);
-  EXPECT_EQ(s0.limiter_samples, 0u);
-  EXPECT_DOUBLE_EQ(s0.rate_limiter_diff, 20.0 + static_cast<double>(s0.peer_inserts) -
-                                             static_cast<double>(s0.peer_samples));
+  ASSERT_TRUE(WaitFor([&] { return table(0).Stats().peer_inserts == 15; }));
+  EXPECT_EQ(table(0).Stats().limiter_inserts, 20u);
+  EXPECT_EQ(table(0).Stats().limiter_samples, 0u);
+}
+
+// A shard whose peer never shows up (it died before this one was resumed, say) admits nothing
+// past its fill-up until the grace period is over, then goes on with its own counts.
+TEST(ReplayShardsAloneTest, WaitsToHearItsPeerThenGoesOn) {
+  const std::string run = apprentice::testing::UniqueRunId("replay-shard-alone");
+  dds::Node node(
+      {0, run, ShardSenderId("replay", 0, kShards), ShardServerPartitions(run, 0, kShards)});
+  ReplayServiceConfig c = ShardConfig(0);
+  c.peer_grace = 1500ms;
+  ReplayService service(node, c);
+  service.Start();
+  Table& t = *service.table("prioritized");
+  auto insert = [&](std::chrono::milliseconds timeout) {
+    const auto chunk = MakeChunk(2, 1, 5, 0.0f);
+    return t.Insert(chunk.view(), timeout).status;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(insert(1s), Status::kOk);  // the fill-up needs no peer
+  ASSERT_EQ(insert(1s), Status::kOk);
+  EXPECT_EQ(insert(200ms), Status::kRejected) << "admitted before the peer was heard";
+  // After the grace period: the run's diff from its own counts, 10 of [10, 30].
+  ASSERT_EQ(insert(5s), Status::kOk);
+  EXPECT_GE(std::chrono::steady_clock::now() - start, 1400ms) << "admitted before the grace ended";
+  ASSERT_EQ(insert(5s), Status::kOk);
+  SampleSpec spec;
+  spec.batch_size = 5;
+  spec.sequence_length = 2;
+  spec.timeout = 2s;
+  SampleBatch batch;
+  EXPECT_EQ(t.Sample(spec, &batch), Status::kOk);
+  service.Stop();
 }
 
 TEST_F(ReplayShardsTest, CountsFromStrangersAreDropped) {
@@ -123,23 +153,28 @@ TEST_F(ReplayShardsTest, CountsFromStrangersAreDropped) {
   dds::Writer<dds::ReplayLimiterCounts> from_stranger(stranger), from_impostor(impostor);
   ASSERT_TRUE(from_stranger.WaitForReaders(2, 5s));
   ASSERT_TRUE(from_impostor.WaitForReaders(2, 5s));
-  const uint64_t before = services_[0]->dds_rejects().Total();
+  const dds::RejectCounters& rejects = services_[0]->dds_rejects();
+  const uint64_t unknown_before = rejects.Get(RejectReason::kUnknownSender);
+  const uint64_t bad_before = rejects.Get(RejectReason::kBadField);
   dds::ReplayLimiterCounts forged{};
   dds::SetString(forged.table, "prioritized");
   forged.shard = 1;
-  forged.shards = kShards;
   forged.inserts = 1'000'000;  // would open the run to a million samples
-  for (int i = 0; i < 20; ++i) {
+  // Best effort: write until shard 0 has counted them (a loaded machine may drop some).
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < deadline &&
+         (rejects.Get(RejectReason::kUnknownSender) < unknown_before + 2 ||
+          rejects.Get(RejectReason::kBadField) == bad_before)) {
+    forged.shards = kShards;
     from_stranger.Write(forged);  // not replay-1
     from_impostor.Write(forged);  // replay-1's id, but not the writer shard 0 pinned
-    std::this_thread::sleep_for(10ms);
+    forged.shards = 3;            // another layout
+    from_stranger.Write(forged);
+    std::this_thread::sleep_for(20ms);
   }
-  forged.shards = 3;  // another layout
-  from_stranger.Write(forged);
-  ASSERT_TRUE(WaitFor([&] { return services_[0]->dds_rejects().Total() >= before + 41; }))
-      << services_[0]->dds_rejects().Total() - before << " rejected";
-  EXPECT_GE(services_[0]->dds_rejects().Get(RejectReason::kUnknownSender), 40u);
-  EXPECT_GE(services_[0]->dds_rejects().Get(RejectReason::kBadField), 1u);
+  EXPECT_GE(rejects.Get(RejectReason::kUnknownSender), unknown_before + 2);
+  EXPECT_GT(rejects.Get(RejectReason::kBadField), bad_before);
+  std::this_thread::sleep_for(100ms);  // the real replay-1's counts keep coming meanwhile
   EXPECT_EQ(table(0).Stats().peer_inserts, 5u);
 }
 

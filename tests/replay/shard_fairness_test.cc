@@ -47,7 +47,23 @@ TEST(ShardFairnessTest, RecentRatesNotHistory) {
     f.Heard(1, t, b, true);
   }
   EXPECT_FALSE(f.Defer(20.0)) << f.rate(0) << " vs " << f.rate(1);
-  EXPECT_GT(a, b + 900);
+}
+
+TEST(ShardFairnessTest, HoldsBackAtMostTauAtATime) {
+  // A peer that waits and never inserts (one that cannot hear this shard, say): this shard holds
+  // back for tau_s, then inserts for fresh_s, and so on.
+  ShardFairness f({.shard = 0, .shards = 2, .tau_s = 1.0, .fresh_s = 0.25, .tolerance = 0.1});
+  int held = 0, calls = 0;
+  for (int i = 0; i <= 500; ++i) {
+    const double t = 0.02 * i;
+    f.Heard(0, t, 10 * i, true);
+    f.Heard(1, t, 0, true);
+    if (t < 2.0) continue;  // rates settle
+    ++calls;
+    held += f.Defer(t) ? 1 : 0;
+  }
+  EXPECT_GT(held, 0.7 * calls);
+  EXPECT_LT(held, 0.9 * calls) << "never let go of the hold";
 }
 
 TEST(ShardFairnessTest, RejectsBadOptions) {
@@ -58,9 +74,9 @@ TEST(ShardFairnessTest, RejectsBadOptions) {
 
 // Two shards on the run-wide limiter with an error buffer of 2.5 exchange periods of sampling, the
 // learner drawing 9 of 10 batches from shard 0, and each shard hearing the other's counts only
-// every 20 ms (1 ms rounds). Each shard's actor always has a chunk to offer; who offers first in
-// a round is random. Without the fairness rule shard 0 sees room first and takes most inserts;
-// with it the shares are about equal.
+// every 20 ms, 5 ms after they were sent (1 ms rounds). Each shard's actor always has a chunk to
+// offer; who offers first in a round is random. Without the fairness rule shard 0 sees room first
+// and takes most inserts; with it the shares are about equal.
 struct Simulation {
   explicit Simulation(bool fair, uint64_t seed) : fair(fair), rng(seed) {
     RateLimiterOptions o;
@@ -73,6 +89,7 @@ struct Simulation {
     o.shards = 2;
     for (int k = 0; k < 2; ++k) {
       limiter.emplace_back(o);
+      limiter.back().SetPeersKnown();
       fairness.emplace_back(ShardFairnessOptions{.shard = k, .shards = 2});
     }
   }
@@ -88,12 +105,20 @@ struct Simulation {
       }
       const int from = std::uniform_int_distribution<int>(0, 9)(rng) == 0 ? 1 : 0;
       if (limiter[from].CanSample(size[from], 8)) limiter[from].Sampled(8);
+      // Every 20 rounds each shard publishes; the peer reads it 5 rounds later (delivery), while
+      // a shard's own counts are fresh.
       if (r % 20 == 0) {
         for (int k = 0; k < 2; ++k) {
-          const RateLimiter& peer = limiter[1 - k];
-          limiter[k].SetPeerCounts(peer.inserts(), peer.samples());
+          sent[k] = {limiter[k].inserts(), limiter[k].samples(), waiting[k]};
           fairness[k].Heard(k, t, limiter[k].inserts(), waiting[k]);
-          fairness[k].Heard(1 - k, t, peer.inserts(), waiting[1 - k]);
+          defer[k] = fair && fairness[k].Defer(t);
+        }
+      }
+      if (r % 20 == 5) {
+        for (int k = 0; k < 2; ++k) {
+          const Sent& peer = sent[1 - k];
+          limiter[k].SetPeerCounts(peer.inserts, peer.samples);
+          fairness[k].Heard(1 - k, t, peer.inserts, peer.waiting);
           defer[k] = fair && fairness[k].Defer(t);
         }
       }
@@ -111,6 +136,10 @@ struct Simulation {
   uint64_t size[2] = {0, 0};
   bool waiting[2] = {false, false};
   bool defer[2] = {false, false};
+  struct Sent {
+    uint64_t inserts = 0, samples = 0;
+    bool waiting = false;
+  } sent[2];
 };
 
 TEST(ShardFairnessTest, EqualSharesOnTheRunWideLimiterWithStaleViews) {
