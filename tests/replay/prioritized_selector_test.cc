@@ -57,14 +57,11 @@ TEST(PrioritizedSelectorTest, RangeSamplingStaysInRange) {
     ASSERT_GE(s, 30u);
     ASSERT_LT(s, 37u);
   }
-  EXPECT_NEAR(
-      sel.Mass(30, 37),
-      [&] {
-        double m = 0;
-        for (int i = 30; i < 37; ++i) m += std::pow(1.0 + i, 0.5);
-        return m;
-      }(),
-      1e-4);
+  EXPECT_NEAR(sel.Mass(30, 37), [&] {
+    double m = 0;
+    for (int i = 30; i < 37; ++i) m += std::pow(1.0 + i, 0.5);
+    return m;
+  }(), 1e-4);
   EXPECT_NEAR(sel.MinWeight(30, 37), std::sqrt(31.0), 1e-5);
 }
 
