@@ -656,18 +656,11 @@ void ReplayService::LimiterLoop() {
   auto last_publish = next_publish;
   while (running_) {
     if (std::chrono::steady_clock::now() >= next_publish) {
-      // defer_s: time this shard held inserts back while some of them waited.
       const auto tick = std::chrono::steady_clock::now();
-      bool held = false;
-      for (Limited& l : limited)
-        held |= l.deferring && l.table->OwnLimiterCounts().waiting_inserts > 0;
-      if (held) {
-        defer_ms_ += static_cast<uint64_t>(
-            std::chrono::duration_cast<milliseconds>(tick - last_publish).count());
-      }
-      last_publish = tick;
+      bool held = false;  // since the last tick this shard held inserts back while some waited
       for (Limited& l : limited) {
         const Table::LimiterCounts own = l.table->OwnLimiterCounts();
+        held |= l.deferring && own.waiting_inserts > 0;
         dds::ReplayLimiterCounts msg{};
         msg.shard = static_cast<uint32_t>(config_.shard);
         msg.shards = static_cast<uint32_t>(shards);
@@ -680,6 +673,11 @@ void ReplayService::LimiterLoop() {
         l.fairness.Heard(config_.shard, now, own.inserts, own.waiting_inserts > 0);
         hand_over(l, now);
       }
+      if (held) {  // defer_s
+        defer_ms_ += static_cast<uint64_t>(
+            std::chrono::duration_cast<milliseconds>(tick - last_publish).count());
+      }
+      last_publish = tick;
       next_publish = std::chrono::steady_clock::now() + config_.limiter_period;
     }
     const auto wait =
