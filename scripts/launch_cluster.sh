@@ -36,6 +36,8 @@
 #   --quiet                no live progress lines
 #   --no-video             at the end, no video of the final policy (runs/<name>/final.mp4)
 #   --no-setup             skip scripts/setup.sh (the build must exist)
+#   --bin DIR              the local processes' binaries (default: build/bin; implies --no-setup),
+#                          e.g. a second build tree while a study runs on build/
 # Exit codes: 0 finished (budget reached or Ctrl-C, after a clean stop); 1 a component failed
 # to start or the run failed; 2 usage, a config that a process rejects, or a checkpoint that
 # --resume cannot use.
@@ -47,7 +49,7 @@ launch_command=$(printf '%q ' "$0" "$@")  # as typed, for provenance.json
 
 usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; }
 config=$DEFAULT_CONFIG name="" replay_shards_opt="" actors_per_core=1 cores=$(nproc) steps="" seconds="" resume="" hosts="" quiet=0 setup=1 secure="" video=1
-overrides=() allow_fresh=()
+overrides=() allow_fresh=() bin_dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config=$2; shift 2 ;;
@@ -69,6 +71,7 @@ while [ $# -gt 0 ]; do
     --quiet) quiet=1; shift ;;
     --no-video) video=0; shift ;;
     --no-setup) setup=0; shift ;;
+    --bin) bin_dir=$(realpath -m -- "$2"); setup=0; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "launch_cluster.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -97,7 +100,8 @@ fi
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$ROOT/deploy/cyclonedds-loopback.xml}
 # Children stop by themselves (SIGTERM, then their normal checkpointing path) if this script dies.
 export APPRENTICE_DIE_WITH_PARENT=$$
-BIN=$ROOT/build/bin
+BIN=${bin_dir:-$ROOT/build/bin}
+[[ -x $BIN/apprentice-learner ]] || { echo "launch_cluster.sh: no apprentice binaries in $BIN (build first, or see --bin)" >&2; exit 2; }
 
 # Every process checks the config with its own settings readers (`--plan`) before anything
 # starts: an unknown, misspelt or out-of-family field, or a value out of range, stops the launch

@@ -192,6 +192,24 @@ const UpdateReport& DdpgfdAgent::Update(const replay::SampleBatch& batch, Update
   }
   const nets::ConstRowVectorMap q_all = critic_.Forward(obs_cat_, act_cat_);
   const double mean_q_pi = q_all.leftCols(B).mean();
+  {
+    double q_demo = 0, q_agent = 0, q_pi_agent = 0;
+    for (uint32_t b = 0; b < B; ++b) {
+      if (batch.is_demo[b]) {
+        q_demo += q_data_[b];
+      } else {
+        q_agent += q_data_[b];
+        q_pi_agent += q_all[b];
+      }
+    }
+    const auto demos = static_cast<double>(demo_index_.size());
+    const double agent = static_cast<double>(B) - demos;
+    report_.has_demo = demos > 0;
+    report_.has_agent = agent > 0;
+    report_.mean_q_demo = demos > 0 ? q_demo / demos : 0.0;
+    report_.mean_q_agent = agent > 0 ? q_agent / agent : 0.0;
+    report_.mean_q_pi_agent = agent > 0 ? q_pi_agent / agent : 0.0;
+  }
   nets::RowVector q_demo_full, q_pi_full;
   if (bc) {
     // Q-filter over the whole batch: non-demo entries are ignored by QFilterMask. With twin

@@ -49,7 +49,11 @@ struct UpdateReport {
   double l2_loss = 0;
   double actor_loss = 0;  // −mean Q(s, π(s)) + BC, of the last actor step
   double bc_loss = 0;
-  double mean_q = 0;       // mean Q(s0, a0)
+  double mean_q = 0;  // mean Q(s0, a0)
+  // The same split by where the sample came from, and Q(s0, π(s0)) of the agent's own samples:
+  // a critic that rates the policy's actions above what its data earned shows here first.
+  double mean_q_demo = 0, mean_q_agent = 0, mean_q_pi_agent = 0;
+  bool has_demo = false, has_agent = false;
   double mean_abs_td = 0;  // mean |y1 − Q|
   double priority_mean = 0;
   double demo_fraction = 0;  // share of demonstrations in the batch

@@ -124,9 +124,11 @@ class ReplayStep final : public LearnerAlgorithm {
       }
       return StepResult::kIdle;
     }
-    const UpdateMode mode = !pretraining_              ? UpdateMode::kTrain
-                            : settings_.pretrain_actor ? UpdateMode::kPretrainBoth
-                                                       : UpdateMode::kPretrainCritic;
+    const bool warming = !pretraining_ && counters_.train_updates < settings_.critic_warmup;
+    const UpdateMode mode = pretraining_ ? (settings_.pretrain_actor ? UpdateMode::kPretrainBoth
+                                                                     : UpdateMode::kPretrainCritic)
+                            : warming    ? UpdateMode::kPretrainCritic
+                                         : UpdateMode::kTrain;
     const UpdateReport& r = agent_.Update(batch_, mode);
     if (!r.finite) {
       if (++counters_.nonfinite % 100 == 1) spdlog::warn("non-finite critic loss: update skipped");
@@ -135,7 +137,8 @@ class ReplayStep final : public LearnerAlgorithm {
     (pretraining_ ? counters_.pretrain_updates : counters_.train_updates) += 1;
     Record(r);
     if (settings_.send_priorities) SendPriorities(batch_);
-    const bool publish_now = pretraining_ ? settings_.pretrain_actor : true;
+    // The policy does not change while the critic warms up: nothing new to publish.
+    const bool publish_now = pretraining_ ? settings_.pretrain_actor : !warming;
     if (publish_now && agent_.updates() % settings_.publish_every == 0) return StepResult::kPublish;
     return StepResult::kUpdated;
   }
@@ -178,6 +181,9 @@ class ReplayStep final : public LearnerAlgorithm {
   void LogTraining() const {
     spdlog::info("training on table '{}' (batch {}, n {}, {})", settings_.table,
                  settings_.batch_size, settings_.n_step, settings_.algorithm);
+    if (counters_.train_updates < settings_.critic_warmup)
+      spdlog::info("critic only for the first {} training updates ({} left)",
+                   settings_.critic_warmup, settings_.critic_warmup - counters_.train_updates);
   }
 
   // POfD shaping: follow the discriminator weights topic; every batch's rewards are rewritten
@@ -233,6 +239,11 @@ class ReplayStep final : public LearnerAlgorithm {
       actor_grad_.Add(r.actor_grad_norm);
     }
     mean_q_.Add(r.mean_q);
+    if (r.has_demo) mean_q_demo_.Add(r.mean_q_demo);
+    if (r.has_agent) {
+      mean_q_agent_.Add(r.mean_q_agent);
+      mean_q_pi_agent_.Add(r.mean_q_pi_agent);
+    }
     td_.Add(r.mean_abs_td);
     priority_.Add(r.priority_mean);
     demo_fraction_.Add(r.demo_fraction);
@@ -285,6 +296,9 @@ class ReplayStep final : public LearnerAlgorithm {
         {"bc_loss", bc_loss_.Take()},
         {"q_filter_kept", q_filter_.Take()},
         {"demo_fraction", demo_fraction_.Take()},
+        {"mean_q_demo", mean_q_demo_.Take()},
+        {"mean_q_agent", mean_q_agent_.Take()},
+        {"mean_q_pi_agent", mean_q_pi_agent_.Take()},
         {"critic_grad_norm", critic_grad_.Take()},
         {"actor_grad_norm", actor_grad_.Take()},
         {"actor_updates", static_cast<double>(agent_.actor_updates())},
@@ -408,7 +422,8 @@ class ReplayStep final : public LearnerAlgorithm {
   uint64_t discriminator_version_ = 0, shaped_updates_ = 0, unshaped_updates_ = 0;
   bool shaped_ = false;
   WindowMean critic_loss_, critic_loss_1_, critic_loss_n_, actor_loss_, bc_loss_, q_filter_,
-      mean_q_, td_, priority_, demo_fraction_, critic_grad_, actor_grad_;
+      mean_q_, mean_q_demo_, mean_q_agent_, mean_q_pi_agent_, td_, priority_, demo_fraction_,
+      critic_grad_, actor_grad_;
   Clock::time_point last_stats_time_ = Clock::now();
   double last_wait_s_ = 0;
   uint64_t stats_count_ = 0;

@@ -92,6 +92,10 @@ DdpgfdSettings ReadDdpgfdSettings(const Config& config) {
                                      {"demo-only updates before training (ddpgfd 2000)"});
   s.pretrain_actor = l.Get<bool>("pretrain.actor", s.pretrain_actor,
                                  {"pretrain the actor too (else the critic only)"});
+  s.critic_warmup = l.Get<uint64_t>(
+      "pretrain.critic_warmup", s.critic_warmup,
+      {"training updates after pretraining that step the critic only, on the replay's mixed "
+       "batches, so the actor starts against a critic that has seen the agent's own failures"});
   s.bc_weight =
       l.Get<float>("bc.weight", s.bc_weight,
                    {"λ_BC: behaviour-cloning loss weight on demo samples (Nair et al. 2018)", 0});

@@ -42,6 +42,7 @@ struct DdpgfdSettings {
   float min_demo_fraction = 0.0f;     // share of each training batch drawn from the demos
   uint64_t pretrain_steps = 0;        // updates on demo-only batches before training
   bool pretrain_actor = false;        // ... also updating the actor (else critic only)
+  uint64_t critic_warmup = 0;         // first training updates that step the critic only
   float bc_weight = 0.0f;             // λ_BC of the behaviour-cloning loss on demo samples
   bool q_filter = true;               // BC only where Q(s, a_demo) > Q(s, π(s)) (Nair et al. 2018)
   bool q_filter_twin_min = false;     // with twin critics, the filter compares min(Q1, Q2)

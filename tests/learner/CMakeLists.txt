@@ -28,8 +28,9 @@ apprentice_test(learner_process_test SOURCES resume_test.cc
   DEPS apprentice_learner apprentice_demos LABELS integration TIMEOUT 180)
 target_compile_definitions(learner_process_test PRIVATE
   APPRENTICE_LEARNER_BIN="$<TARGET_FILE:apprentice-learner>"
+  APPRENTICE_ACTOR_BIN="$<TARGET_FILE:apprentice-actor>"
   APPRENTICE_REPLAY_BIN="$<TARGET_FILE:apprentice-replay-server>")
-add_dependencies(learner_process_test apprentice-learner apprentice-replay-server)
+add_dependencies(learner_process_test apprentice-learner apprentice-actor apprentice-replay-server)
 apprentice_test(learner_configs_test SOURCES configs_test.cc
   DEPS apprentice_learner apprentice_replay_service LABELS unit TIMEOUT 60)
 apprentice_test(learner_shaping_test SOURCES shaping_test.cc DEPS apprentice_learner LABELS unit TIMEOUT 60)

@@ -185,6 +185,39 @@ TEST(Agent, PrioritiesMatchAnIndependentRecomputation) {
   EXPECT_NEAR(report.critic_loss_1, loss1, 1e-4 * (1 + loss1));
 }
 
+// The Q statistics split by the samples' origin: Q(s, a) of demonstration and agent samples from
+// the critic before its step, Q(s, π(s)) of the agent samples from the stepped critic (the one
+// the actor follows), each checked against a recomputation with copies of the networks.
+TEST(Agent, QStatisticsSplitDemonstrationAndAgentSamples) {
+  const uint32_t B = 16, L = 4, od = 3, ad = 2;
+  DdpgfdAgent agent(SmallSettings(), SmallPolicy(od, ad), 7);
+  replay::SampleBatch batch = RandomBatch(B, L, od, ad, 21);
+  for (uint32_t b = 0; b < B; ++b) batch.is_demo[b] = b % 4 == 0 ? 1 : 0;
+  nets::DeterministicPolicy policy = agent.policy();
+  const nets::QCritic critic = agent.critic();
+  const UpdateReport r = agent.Update(batch, UpdateMode::kTrain);
+  ASSERT_TRUE(r.finite);
+  nets::Matrix obs0, act0, next;
+  GatherInputs(batch, true, obs0, act0, next);
+  const nets::Matrix a_pi = policy.Forward(obs0);
+  double q_demo = 0, q_agent = 0, q_pi = 0;
+  for (uint32_t b = 0; b < B; ++b) {
+    if (batch.is_demo[b]) {
+      q_demo += QAt(critic, obs0.col(b), act0.col(b)) / 4.0;
+    } else {
+      q_agent += QAt(critic, obs0.col(b), act0.col(b)) / 12.0;
+      q_pi += QAt(agent.critic(), obs0.col(b), a_pi.col(b)) / 12.0;
+    }
+  }
+  EXPECT_TRUE(r.has_demo && r.has_agent);
+  EXPECT_NEAR(r.mean_q_demo, q_demo, 1e-5 * (1 + std::abs(q_demo)));
+  EXPECT_NEAR(r.mean_q_agent, q_agent, 1e-5 * (1 + std::abs(q_agent)));
+  EXPECT_NEAR(r.mean_q_pi_agent, q_pi, 1e-5 * (1 + std::abs(q_pi)));
+  EXPECT_NEAR(r.mean_q, (4 * q_demo + 12 * q_agent) / 16, 1e-5 * (1 + std::abs(r.mean_q)));
+  std::fill(batch.is_demo.begin(), batch.is_demo.end(), 0);
+  EXPECT_FALSE(agent.Update(batch, UpdateMode::kTrain).has_demo);
+}
+
 TEST(Agent, TwinCriticsTakeTheMinimumOfBothTargets) {
   const uint32_t B = 16, L = 2, od = 3, ad = 2;
   DdpgfdSettings s = SmallSettings();
