@@ -2,7 +2,7 @@
 """Reproduction studies: run a protocol of (task, method, seed) launches, resumably, and
 generate the results table and curves from the per-run CSVs alone.
 
-  scripts/reproduce.sh STUDY [TASK|all] [--seeds N] [--steps N] [--methods A,B] [--commit]
+  scripts/reproduce.sh STUDY [TASK|all] [--seeds N | --seed S] [--steps N] [--methods A,B] [--commit]
   scripts/reproduce.sh STUDY --report-only
 
 A study is a folder results/STUDY/ with
@@ -231,6 +231,8 @@ def main():
     p.add_argument("study", help="folder under results/ (e.g. pofd, ddpgfd)")
     p.add_argument("task", nargs="?", default="all", help="one task of the protocol, or all")
     p.add_argument("--seeds", type=int, help="seeds per (task, method) (default: the protocol's)")
+    p.add_argument("--seed", type=int,
+                   help="only this seed (e.g. to split one row's seeds over parallel queues)")
     p.add_argument("--steps", type=int,
                    help="env-step budget of every run (default: the protocol's; runs of another "
                         "budget are named <method>-<N>steps, which the table leaves out)")
@@ -266,7 +268,8 @@ def main():
             # Not the protocol's budget: its own runs and CSVs, never taken for the protocol's.
             row = dict(row, method=f"{row['method']}-{a.steps}steps", steps=a.steps)
         for seed in range(1, (a.seeds or row["seeds"]) + 1):
-            plan.append((row, seed))
+            if a.seed is None or seed == a.seed:
+                plan.append((row, seed))
     if not a.report_only:
         todo = [(r, s) for r, s in plan if not result_path(out, r, s).exists()]
         print(f"reproduce: {a.study}: {len(plan)} runs in the protocol, {len(plan) - len(todo)} "
