@@ -6,11 +6,12 @@
 
 namespace apprentice::nets {
 
-RunningNormaliser::RunningNormaliser(int dim, float clip, float epsilon)
+RunningNormaliser::RunningNormaliser(int dim, float clip, float epsilon, float min_std)
     : mean_(Eigen::VectorXd::Zero(dim)),
       m2_(Eigen::VectorXd::Zero(dim)),
       clip_(clip),
-      epsilon_(epsilon) {
+      epsilon_(epsilon),
+      min_std_(min_std) {
   Refresh();
 }
 
@@ -66,7 +67,8 @@ Eigen::VectorXd RunningNormaliser::var() const {
 
 void RunningNormaliser::Refresh() {
   shift_ = mean_.cast<float>();
-  inv_std_ = (var().array() + double{epsilon_}).rsqrt().cast<float>();
+  const double floor = double{min_std_};
+  inv_std_ = (var().array() + double{epsilon_}).sqrt().max(floor).inverse().cast<float>();
 }
 
 void RunningNormaliser::Normalise(const MatrixRef& in, Matrix& out) const {
@@ -91,7 +93,7 @@ NormaliserState RunningNormaliser::state() const {
 }
 
 void RunningNormaliser::SetState(const NormaliserState& state) {
-  RunningNormaliser fresh(dim(), clip_, epsilon_);
+  RunningNormaliser fresh(dim(), clip_, epsilon_, min_std_);
   fresh.Merge(state);
   *this = fresh;
 }

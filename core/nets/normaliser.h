@@ -23,14 +23,20 @@ class RunningNormaliser {
  public:
   RunningNormaliser() = default;
   // clip bounds the normalised values to [-clip, clip]; epsilon is added to the variance.
-  explicit RunningNormaliser(int dim, float clip = 10.0f, float epsilon = 1e-8f);
+  // min_std floors the standard deviation that Normalise divides by (0: no floor). Without one,
+  // a dimension that barely varies in the data seen so far (the tool's orientation over a few
+  // demonstrations) turns the smallest departure into ±clip; Andrychowicz et al. (2017) floor it
+  // at 0.01.
+  explicit RunningNormaliser(int dim, float clip = 10.0f, float epsilon = 1e-8f,
+                             float min_std = 0.0f);
 
   void Update(const MatrixRef& batch);  // dim x B, one sample per column
   void Merge(const RunningNormaliser& other);
   // Merges statistics received from another process. Throws Error(kLayoutMismatch) on a wrong
   // dimension.
   void Merge(const NormaliserState& other);
-  // out = clip((in - mean) / sqrt(var + epsilon)); identity statistics while count() == 0.
+  // out = clip((in - mean) / max(sqrt(var + epsilon), min_std)); identity statistics while
+  // count() == 0.
   void Normalise(const MatrixRef& in, Matrix& out) const;
 
   int dim() const { return static_cast<int>(mean_.size()); }
@@ -47,7 +53,7 @@ class RunningNormaliser {
 
   Eigen::VectorXd mean_, m2_;
   double count_ = 0;
-  float clip_ = 10.0f, epsilon_ = 1e-8f;
+  float clip_ = 10.0f, epsilon_ = 1e-8f, min_std_ = 0.0f;
   Vector shift_, inv_std_;  // float copies for Normalise
 };
 

@@ -13,24 +13,28 @@ ActingPolicy::ActingPolicy(const PolicyConfig& config, uint64_t seed) : config_(
   } else {
     gaussian_ = nets::GaussianPolicy(config_.gaussian, seed);
   }
-  normaliser_ = nets::RunningNormaliser(obs_dim());
+  normaliser_ = nets::RunningNormaliser(obs_dim(), 10.0f, 1e-8f, config_.normaliser_min_std);
 }
 
 int ActingPolicy::obs_dim() const {
-  return config_.kind == PolicyKind::kDeterministic ? config_.deterministic.obs_dim : config_.gaussian.obs_dim;
+  return config_.kind == PolicyKind::kDeterministic ? config_.deterministic.obs_dim
+                                                    : config_.gaussian.obs_dim;
 }
 int ActingPolicy::act_dim() const {
-  return config_.kind == PolicyKind::kDeterministic ? config_.deterministic.act_dim : config_.gaussian.act_dim;
+  return config_.kind == PolicyKind::kDeterministic ? config_.deterministic.act_dim
+                                                    : config_.gaussian.act_dim;
 }
 nets::Parameters& ActingPolicy::parameters() {
-  return config_.kind == PolicyKind::kDeterministic ? deterministic_.parameters() : gaussian_.parameters();
+  return config_.kind == PolicyKind::kDeterministic ? deterministic_.parameters()
+                                                    : gaussian_.parameters();
 }
 const nets::Parameters& ActingPolicy::parameters() const {
-  return config_.kind == PolicyKind::kDeterministic ? deterministic_.parameters() : gaussian_.parameters();
+  return config_.kind == PolicyKind::kDeterministic ? deterministic_.parameters()
+                                                    : gaussian_.parameters();
 }
 
-void ActingPolicy::Load(std::string_view layout, uint64_t layout_hash, std::span<const float> values,
-                        const nets::NormaliserState* obs_stats) {
+void ActingPolicy::Load(std::string_view layout, uint64_t layout_hash,
+                        std::span<const float> values, const nets::NormaliserState* obs_stats) {
   nets::ImportWeights(layout, layout_hash, values, parameters(), "policy weights");
   if (config_.normalise_observations && obs_stats != nullptr && obs_stats->count > 0)
     normaliser_.SetState(*obs_stats);
@@ -39,7 +43,8 @@ void ActingPolicy::Load(std::string_view layout, uint64_t layout_hash, std::span
 void ActingPolicy::Act(std::span<const float> obs, int k, bool deterministic, std::mt19937_64& rng,
                        std::span<float> actions, std::span<float> log_probs) {
   const int n = obs_dim(), m = act_dim();
-  if (static_cast<int64_t>(obs.size()) != int64_t{k} * n || static_cast<int64_t>(actions.size()) != int64_t{k} * m)
+  if (static_cast<int64_t>(obs.size()) != int64_t{k} * n ||
+      static_cast<int64_t>(actions.size()) != int64_t{k} * m)
     throw Error(ErrorCode::kInvalidArgument, "ActingPolicy::Act: buffer sizes do not match k");
   // Row-major k × n is column-major n × k: one sample per column, as the nets expect.
   nets::ConstMatrixMap raw(obs.data(), n, k);

@@ -61,6 +61,30 @@ TEST(NormaliserTest, NormalisedOutputIsStandardAndClipped) {
   EXPECT_EQ(out.maxCoeff(), 5.0f);
 }
 
+// min_std: a dimension that barely varied is divided by the floor, not by its own tiny spread;
+// one that varied more is untouched; the floor survives SetState (statistics from the learner).
+TEST(NormaliserTest, MinStdFloorsTheDivisorOfQuietDimensions) {
+  Matrix seen(2, 4);
+  seen << 1.0f, 1.0f, 1.0f, 1.001f,  // std ≈ 4e-4
+      0.0f, 2.0f, 0.0f, 2.0f;        // std 1
+  Matrix probe(2, 1);
+  probe << 1.02f, 2.0f;
+  RunningNormaliser plain(2), floored(2, 10.0f, 1e-8f, 0.01f);
+  plain.Update(seen);
+  floored.Update(seen);
+  Matrix a, b;
+  plain.Normalise(probe, a);
+  floored.Normalise(probe, b);
+  EXPECT_FLOAT_EQ(a(0, 0), 10.0f);  // 0.0198 / 4e-4 ≈ 46: clipped
+  EXPECT_NEAR(b(0, 0), (1.02 - floored.mean()(0)) / 0.01, 1e-3);
+  EXPECT_NEAR(b(1, 0), a(1, 0), 1e-6);
+  RunningNormaliser actor(2, 10.0f, 1e-8f, 0.01f);
+  actor.SetState(floored.state());
+  Matrix c;
+  actor.Normalise(probe, c);
+  EXPECT_NEAR(c(0, 0), b(0, 0), 1e-3);
+}
+
 TEST(NormaliserTest, StateRoundTripAndDimensionChecks) {
   std::mt19937_64 rng(3);
   RunningNormaliser n(2);

@@ -4,6 +4,7 @@
 
 #include "core/common/error.h"
 #include "core/envs/registry.h"
+#include "core/nets/serialisation.h"
 #include "core/policy/acting_policy.h"
 #include "core/policy/policy_file.h"
 #include "tests/common/subprocess.h"
@@ -32,6 +33,38 @@ TEST(PolicyConfigTest, AlgorithmPicksTheKindAndDefaults) {
   }
 }
 
+// policy.normaliser_min_std reaches the acting policy: with statistics of a dimension that never
+// varied, a departure moves the action only where the floor keeps the input off its clip.
+TEST(ActingPolicyTest, NormaliserMinStdComesFromTheConfig) {
+  auto spec = envs::MakeEnv("inverted-pendulum")->spec();
+  const auto floored_cfg = ReadPolicyConfig(
+      MakeConfig(
+          "algorithm: ddpg\npolicy: {normalise_observations: true, normaliser_min_std: 0.5}\n"),
+      spec);
+  EXPECT_FLOAT_EQ(floored_cfg.normaliser_min_std, 0.5f);
+  const auto plain_cfg = ReadPolicyConfig(
+      MakeConfig("algorithm: ddpg\npolicy: {normalise_observations: true}\n"), spec);
+  EXPECT_FLOAT_EQ(plain_cfg.normaliser_min_std, 0.0f);
+  EXPECT_THROW(ReadPolicyConfig(MakeConfig("policy: {normaliser_min_std: -1}\n"), spec), Error);
+  ActingPolicy floored(floored_cfg, 3), plain(plain_cfg, 3);
+  for (auto& v : floored.parameters().values()) v *= 30.0f;  // outputs far from 0
+  nets::NormaliserState stats;
+  stats.mean = {0, 0, 0, 0};
+  stats.var = {0, 0, 0, 0};  // nothing ever varied
+  stats.count = 100;
+  const nets::FlatWeights w = nets::ExportWeights(floored.parameters());
+  floored.Load(w.layout, w.layout_hash, w.values, &stats);
+  plain.Load(w.layout, w.layout_hash, w.values, &stats);
+  std::mt19937_64 rng(1);
+  std::vector<float> small{0.01f, 0, 0, 0}, large{0.02f, 0, 0, 0}, a(1), b(1), c(1), d(1);
+  floored.Act(small, 1, true, rng, a, {});
+  floored.Act(large, 1, true, rng, b, {});
+  plain.Act(small, 1, true, rng, c, {});
+  plain.Act(large, 1, true, rng, d, {});
+  EXPECT_NE(a[0], b[0]);  // 0.02 and 0.04 after the floor
+  EXPECT_EQ(c[0], d[0]);  // both clipped to 10 without it
+}
+
 TEST(ActingPolicyTest, GaussianMeanIsDeterministicAndSamplesHaveLogProbs) {
   auto spec = envs::MakeEnv("inverted-pendulum")->spec();
   ActingPolicy p(ReadPolicyConfig(MakeConfig("algorithm: ppo\n"), spec), 1);
@@ -52,7 +85,8 @@ TEST(PolicyFileTest, SnapshotRoundTripActsTheSame) {
   auto cfg = ReadPolicyConfig(MakeConfig("algorithm: ddpg\npolicy: {hidden: [32, 32]}\n"), spec);
   ActingPolicy a(cfg, 5), b(cfg, 6);
   for (auto& v : a.parameters().values()) v *= 50.0f;  // outputs far from 0
-  const auto dir = std::filesystem::temp_directory_path() / apprentice::testing::UniqueRunId("policy");
+  const auto dir =
+      std::filesystem::temp_directory_path() / apprentice::testing::UniqueRunId("policy");
   const std::string path = (dir / "policy.snapshot").string();
   SavePolicySnapshot(path, SnapshotOf(a, 9, "ddpg"));
   auto s = LoadPolicySnapshot(path);
