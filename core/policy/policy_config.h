@@ -1,11 +1,13 @@
 // Which policy network an algorithm uses and its shape, read from the run config, so that the
 // learner (which trains it), the actors (which run it) and the tools (demos, videos) build
 // exactly the same layout. Config fields (all optional):
-//   algorithm                      ddpgfd | ddpg | td3 | pofd-ppo | pofd-trpo | ppo | trpo | gail |
-//   bc policy.kind                    deterministic | gaussian (default from the algorithm)
+//   algorithm                      ddpgfd | ddpg | td3 | pofd-ppo | pofd-trpo | ppo | trpo |
+//                                  gail | bc
+//   policy.kind                    deterministic | gaussian (default from the algorithm)
 //   policy.hidden                  hidden widths (default [256, 256] deterministic, [64, 64]
-//   gaussian) policy.activation              relu | tanh (default relu deterministic, tanh
-//   gaussian) policy.log_std_mode            state-independent | state-dependent
+//                                  gaussian)
+//   policy.activation              relu | tanh (default relu deterministic, tanh gaussian)
+//   policy.log_std_mode            state-independent | state-dependent
 //   policy.initial_log_std         (default -0.5)
 //   policy.normalise_observations  (default false deterministic, true gaussian)
 //   policy.normaliser_min_std      floor of the normaliser's standard deviation (default 0: none)
