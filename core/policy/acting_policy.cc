@@ -4,6 +4,7 @@
 
 #include "core/common/error.h"
 #include "core/nets/serialisation.h"
+#include "core/policy/observation_normaliser.h"
 
 namespace apprentice::policy {
 
@@ -13,7 +14,7 @@ ActingPolicy::ActingPolicy(const PolicyConfig& config, uint64_t seed) : config_(
   } else {
     gaussian_ = nets::GaussianPolicy(config_.gaussian, seed);
   }
-  normaliser_ = nets::RunningNormaliser(obs_dim(), 10.0f, 1e-8f, config_.normaliser_min_std);
+  normaliser_ = MakeObservationNormaliser(config_, obs_dim());
 }
 
 int ActingPolicy::obs_dim() const {

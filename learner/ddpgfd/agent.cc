@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/policy/observation_normaliser.h"
 #include "learner/ddpgfd/targets.h"
 
 namespace apprentice::learner::ddpgfd {
@@ -49,8 +50,8 @@ DdpgfdAgent::DdpgfdAgent(const DdpgfdSettings& settings, const policy::PolicyCon
       actor_opt_(policy_.parameters().layout(), AdamFor(settings.actor_lr)),
       critic_opt_(critic_.parameters().layout(), AdamFor(settings.critic_lr)),
       critic2_opt_(critic2_.parameters().layout(), AdamFor(settings.critic_lr)),
-      normaliser_(policy_config.deterministic.obs_dim, 10.0f, 1e-8f,
-                  policy_config.normaliser_min_std),
+      normaliser_(
+          policy::MakeObservationNormaliser(policy_config, policy_config.deterministic.obs_dim)),
       rng_(seed * 7919 + 17) {
   if (settings.td3.twin_critics && settings.parallel_critics)
     side_ = std::make_unique<SideThread>();

@@ -10,6 +10,7 @@
 #include "core/nets/losses.h"
 #include "core/nets/serialisation.h"
 #include "core/nets/state_payload.h"
+#include "core/policy/observation_normaliser.h"
 
 namespace apprentice::learner::pofd {
 namespace {
@@ -40,7 +41,7 @@ OnPolicyAgent::OnPolicyAgent(const OnPolicySettings& settings,
       normalise_(policy_config.normalise_observations),
       policy_(GaussianSpec(policy_config), seed),
       value_(ValueSpec(settings, policy_config.gaussian.obs_dim), seed + 1),
-      normaliser_(policy_config.gaussian.obs_dim, 10.0f, 1e-8f, policy_config.normaliser_min_std),
+      normaliser_(policy::MakeObservationNormaliser(policy_config, policy_config.gaussian.obs_dim)),
       policy_adam_(
           policy_.parameters().layout(),
           nets::AdamConfig{settings.optimiser == Optimiser::kBc ? settings.bc.learning_rate
@@ -287,7 +288,7 @@ void OnPolicyAgent::SetDemonstrations(const demos::DemoDataset& demos) {
   const auto rows = static_cast<Eigen::Index>(demos.size());
   const nets::ConstMatrixMap obs(demos.observations.data(), n, rows);
   if (normalise_) {
-    normaliser_ = nets::RunningNormaliser(n, 10.0f, 1e-8f, policy_config_.normaliser_min_std);
+    normaliser_ = policy::MakeObservationNormaliser(policy_config_, n);
     normaliser_.Update(obs);
   }
   Normalise(obs, demo_obs_n_);
